@@ -1,0 +1,8 @@
+import pytest
+
+from robots import Robot
+
+
+@pytest.fixture(scope="session")
+def robot() -> Robot:
+    return Robot()

@@ -1,0 +1,130 @@
+"""Scenes: the contact model (friction exactly mu), the course layout, input validation."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from robots import (
+    ObjectSpec,
+    ParameterError,
+    Robot,
+    UnknownNameError,
+    build_scene,
+    quat_wxyz_to_matrix,
+)
+
+MARGIN = 0.05
+
+
+def tray_slide_after(mu: float, tan_angle: float, seconds: float = 2.0) -> float:
+    """In-plane displacement (m) of a cube of friction mu on a static tray tilted by atan(tan_angle).
+
+    The robot is frozen in its start pose (tray level); tilting gravity by the angle is the same
+    physics as tilting the tray.
+    """
+    scene = build_scene("stand", ObjectSpec(mass=0.3, friction=mu, side=0.08), freeze_robot=True)
+    m, d = scene.model, scene.data
+    for _ in range(200):  # settle on the level tray first
+        mujoco.mj_step(m, d)
+    p0 = d.qpos[scene.object_qpos : scene.object_qpos + 3].copy()
+    a = np.arctan(tan_angle)
+    m.opt.gravity[:] = [0.0, 9.81 * np.sin(a), -9.81 * np.cos(a)]
+    for _ in range(int(seconds / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    return float(np.linalg.norm((d.qpos[scene.object_qpos : scene.object_qpos + 3] - p0)[:2]))
+
+
+@pytest.mark.parametrize("mu", [0.4, 0.7, 1.0])
+def test_friction_is_mu(mu):
+    assert tray_slide_after(mu, mu - MARGIN) < 1e-3  # stays put (sub-millimetre creep)
+    assert tray_slide_after(mu, mu + MARGIN) > 0.05  # slides off
+
+
+def test_tray_object_pair_uses_exactly_mu():
+    scene = build_scene("stand", ObjectSpec(friction=0.4))
+    m = scene.model
+    assert m.npair == 1
+    assert {m.pair_geom1[0], m.pair_geom2[0]} == {scene.tray_geom, scene.object_geom}
+    assert m.pair_friction[0][:2] == pytest.approx([0.4, 0.4])
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC and m.opt.impratio >= 10
+    assert m.opt.timestep == pytest.approx(1e-3)
+    # feet take the ground's friction: the robot's own geoms are (nearly) frictionless
+    assert np.all(m.geom_friction[scene.foot_geoms, 0] < 0.01)
+
+
+@pytest.mark.parametrize("side", [0.06, 0.08, 0.1])
+def test_object_starts_on_the_tray_at_p_i(side):
+    scene = build_scene("stand", ObjectSpec(side=side))
+    d = scene.data
+    assert d.qpos[scene.object_qpos : scene.object_qpos + 3] == pytest.approx([0.0, -0.7, 0.8], abs=1e-9)
+    sid = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
+    R = d.site_xmat[sid].reshape(3, 3)
+    assert R[:, 2] == pytest.approx([0, 0, 1], abs=1e-9)  # level tray
+    assert d.site_xpos[sid][2] == pytest.approx(0.8 - side / 2, abs=1e-9)
+    # the feet stand on the floor (sphere bottoms at z = 0), base near the paper's height
+    for g in scene.foot_geoms:
+        assert d.geom_xpos[g][2] - scene.model.geom_size[g][0] == pytest.approx(0.0, abs=1e-3)
+    assert 0.40 < d.qpos[2] < 0.46
+
+
+def test_course_layout():
+    scene = build_scene("course")
+    m, d = scene.model, scene.data
+    kinds = {}
+    for name, gid in scene.block_geoms.items():
+        height = 2 * m.geom_size[gid][1 if m.geom_type[gid] == mujoco.mjtGeom.mjGEOM_CYLINDER else 2]
+        kinds[round(height, 4)] = m.geom_friction[gid][0]
+        assert d.geom_xpos[gid][2] == pytest.approx(height / 2)
+        # every block lies on the robot's path (feet at |x| ~ 0.19 m, y from +0.3 to -3.7 m)
+        assert -3.7 < d.geom_xpos[gid][1] < 0.0
+    assert kinds == {0.015: pytest.approx(0.4), 0.035: pytest.approx(0.6), 0.02: pytest.approx(0.8)}
+    # the wall: a 1 m wide, 0.65 m high gap at y = -1.642
+    names = {m.geom(int(g)).name: int(g) for g in scene.wall_geoms}
+    lintel = names["wall_lintel"]
+    assert d.geom_xpos[lintel][2] - m.geom_size[lintel][2] == pytest.approx(0.65)
+    assert d.geom_xpos[lintel][1] == pytest.approx(-1.642)
+    inner = sorted(abs(d.geom_xpos[g][0]) - m.geom_size[g][0] for n, g in names.items() if "pillar" in n)
+    assert inner == pytest.approx([0.5, 0.5])
+    assert np.all(m.geom_friction[0, 0] == pytest.approx(1.0))  # floor
+    assert scene.course.object_goal == (0.0, -4.1, 0.8)
+    # nothing of the robot touches the wall at the start
+    wall = set(scene.wall_geoms.tolist())
+    assert not any({d.contact[i].geom1, d.contact[i].geom2} & wall for i in range(d.ncon))
+
+
+def test_lintel_height_is_a_parameter():
+    scene = build_scene("course", lintel_height=0.6)
+    g = scene.model.geom("wall_lintel")
+    assert scene.data.geom_xpos[g.id][2] - g.size[2] == pytest.approx(0.6)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(mass=0.0), "object.mass"),
+        (dict(mass=-1.0), "object.mass"),
+        (dict(friction=0.0), "object.friction"),
+        (dict(side=-0.1), "object.side"),
+        (dict(side=0.25), "object.side"),
+        (dict(mass=float("nan")), "object.mass"),
+    ],
+)
+def test_invalid_object(kwargs, name):
+    with pytest.raises(ParameterError, match=name) as err:
+        ObjectSpec(**kwargs)
+    assert "expected" in str(err.value)
+
+
+def test_unknown_names():
+    with pytest.raises(UnknownNameError, match="scene 'moon'.*'course'"):
+        build_scene("moon")
+    with pytest.raises(UnknownNameError, match="robot 'spot'.*'dogbot_arm'"):
+        Robot("spot")
+    with pytest.raises(ParameterError, match="ground_friction"):
+        build_scene("stand", ground_friction=-1)
+
+
+def test_quaternion_helpers():
+    q = np.array([np.cos(0.3), 0, 0, np.sin(0.3)])
+    R = quat_wxyz_to_matrix(q)
+    assert R @ [1, 0, 0] == pytest.approx([np.cos(0.6), np.sin(0.6), 0])
