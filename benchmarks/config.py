@@ -1,0 +1,167 @@
+"""The run configuration: TOML sections with a default for every key, and ``--set`` overrides.
+
+Sections: ``[scenario]``, ``[object]``, ``[controller]`` (:class:`wbc.config.ControllerConfig`),
+``[planner]``, ``[sim]``. Unknown sections or keys and values of the wrong type raise
+:class:`ConfigError` naming the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import hashlib
+import json
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from robots.errors import ParameterError, UnknownNameError, WaiterError, require_positive
+from robots.scenes import SCENES, ObjectSpec
+from wbc.config import ControllerConfig
+
+
+class ConfigError(WaiterError):
+    """A configuration file, key or value is invalid."""
+
+
+@dataclass
+class ScenarioConfig:
+    name: str = "stand"
+    """stand | walk | course"""
+    duration: float = 0.0
+    """Simulated seconds; 0 means the scenario's own length (stand: 5 s)."""
+    seed: int = 0
+
+
+@dataclass
+class ObjectConfig:
+    mass: float = 0.3
+    friction: float = 0.7
+    side: float = 0.08
+
+
+@dataclass
+class PlannerConfig:
+    name: str = "paper"
+    speed: float = 0.15
+
+
+@dataclass
+class SimConfig:
+    timestep: float = 0.001
+    ground_friction: float = 1.0
+    push_force: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """A force (N, world) applied at the trunk's origin from push_start for push_duration (s)."""
+    push_start: float = 0.0
+    push_duration: float = 0.0
+
+
+@dataclass
+class Config:
+    scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
+    object: ObjectConfig = field(default_factory=ObjectConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        return dataclasses.asdict(self)
+
+    def digest(self) -> str:
+        """A short hash of the resolved config (for campaign tables and caches)."""
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+
+    def object_spec(self) -> ObjectSpec:
+        return ObjectSpec(self.object.mass, self.object.friction, self.object.side)
+
+    def validate(self) -> "Config":
+        if self.scenario.name not in SCENES:
+            raise UnknownNameError("scenario.name", self.scenario.name, SCENES)
+        if self.scenario.duration < 0:
+            raise ParameterError("scenario.duration", self.scenario.duration, "seconds >= 0 (0: the scenario's default)")
+        self.object_spec()
+        self.controller.validate()
+        require_positive("sim.timestep", self.sim.timestep)
+        require_positive("sim.ground_friction", self.sim.ground_friction)
+        steps = self.sim.timestep * self.controller.rate_hz
+        if abs(round(1.0 / steps) - 1.0 / steps) > 1e-9:
+            raise ParameterError("controller.rate_hz", self.controller.rate_hz, f"a rate whose period is a whole number of sim.timestep = {self.sim.timestep} s")
+        if len(self.sim.push_force) != 3:
+            raise ParameterError("sim.push_force", self.sim.push_force, "a list of 3 numbers (N)")
+        return self
+
+
+def _section_types(section) -> dict[str, type]:
+    return {f.name: type(getattr(section, f.name)) for f in dataclasses.fields(section)}
+
+
+def _coerce(key: str, value: Any, target: type) -> Any:
+    if target is bool:
+        if isinstance(value, bool):
+            return value
+    elif target is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif target is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif target is list:
+        if isinstance(value, list):
+            return value
+    elif target is str:
+        if isinstance(value, str):
+            return value
+    raise ConfigError(f"{key} = {value!r} has the wrong type: expected {target.__name__}")
+
+
+def apply(config: Config, values: dict[str, Any], origin: str = "config") -> Config:
+    """Apply nested ``{section: {key: value}}`` values onto ``config`` (in place), checking names/types."""
+    sections = [f.name for f in dataclasses.fields(config)]
+    for sec, entries in values.items():
+        if sec not in sections:
+            raise ConfigError(f"{origin}: unknown section [{sec}]; allowed: {', '.join(sections)}")
+        if not isinstance(entries, dict):
+            raise ConfigError(f"{origin}: [{sec}] must be a table of keys")
+        target = getattr(config, sec)
+        types = _section_types(target)
+        for key, val in entries.items():
+            if key not in types:
+                raise ConfigError(f"{origin}: unknown key {sec}.{key}; allowed in [{sec}]: {', '.join(types)}")
+            setattr(target, key, _coerce(f"{sec}.{key}", val, types[key]))
+    return config
+
+
+def parse_override(text: str) -> dict[str, dict[str, Any]]:
+    """``section.key=value``: the value parses as a TOML literal, else it is a string."""
+    if "=" not in text or "." not in text.split("=", 1)[0]:
+        raise ConfigError(f"--set {text!r}: expected section.key=value")
+    dotted, raw = text.split("=", 1)
+    sec, key = dotted.strip().split(".", 1)
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return {sec: {key: value}}
+
+
+def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Config:
+    """Defaults, then the TOML file (if any), then each ``--set`` override; validated."""
+    cfg = Config()
+    if path is not None:
+        p = Path(path)
+        if not p.is_file():
+            raise ConfigError(f"config file {str(p)!r} does not exist")
+        try:
+            data = tomllib.loads(p.read_text())
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+        apply(cfg, data, origin=str(p))
+    for text in overrides:
+        apply(cfg, parse_override(text), origin=f"--set {text}")
+    return cfg.validate()
+
+
+def config_from_dict(values: dict[str, dict[str, Any]]) -> Config:
+    """A validated Config from nested values (e.g. a campaign cell)."""
+    return apply(Config(), copy.deepcopy(values)).validate()

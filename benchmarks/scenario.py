@@ -1,0 +1,271 @@
+"""The scenario runner: one episode of config -> scene -> (planner -> controller -> MuJoCo) -> log.
+
+Per tick: read the simulator's state, convert it to Pinocchio's conventions, ask the planner for
+references, run the controller, write the torques (this span is ``tick_us``), step MuJoCo, log.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from planners import Planner, PlannerState, StandPlanner
+from robots import Robot, build_scene
+from robots.errors import UnknownNameError
+from robots.scenes import Scene
+from wbc.controller import WholeBodyController
+
+from .config import Config
+from .metrics import compute_metrics
+from .runlog import MAX_TRAY_CONTACTS, RunLog, save_log
+
+DEFAULT_DURATION = {"stand": 5.0}
+SETTLE_S = 2.0
+
+
+def make_planner(cfg: Config, scene: Scene) -> Planner:
+    """The planner of the scenario: ``stand`` holds the start; walking scenes use ``planner.name``."""
+    if cfg.scenario.name == "stand":
+        return StandPlanner(cfg.controller.min_normal_force)
+    raise UnknownNameError(f"planner for scenario {cfg.scenario.name!r}", cfg.planner.name, ())
+
+
+@dataclass
+class SimReader:
+    """Reads the simulator's state into preallocated arrays (MuJoCo -> Pinocchio and log terms)."""
+
+    scene: Scene
+
+    def __post_init__(self) -> None:
+        sc, m = self.scene, self.scene.model
+        self.smap = sc.robot.state_map(m)
+        self.q = np.zeros(sc.robot.nq)
+        self.v = np.zeros(sc.robot.nv)
+        self.tray_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
+        self.foot_sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in ("fl", "fr", "bl", "br")]
+        self.trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+        world = {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
+        self.world_geoms = np.array(sorted(world))
+        self.wall = set(sc.wall_geoms.tolist())
+        self.robot_geoms = np.array([i for i in range(m.ngeom) if m.geom_bodyid[i] not in (0, sc.object_body)])
+        self._f6 = np.zeros(6)
+        self.quat = np.zeros(4)
+
+    def read(self) -> None:
+        d = self.scene.data
+        self.smap.to_pinocchio(d.qpos, d.qvel, self.q, self.v)
+
+    def contacts(self) -> tuple[np.ndarray, bool]:
+        """Simulator foot/ground contact per foot, and whether anything of the robot or the object
+        touches the wall."""
+        d = self.scene.data
+        geoms = d.contact.geom[: d.ncon] if d.ncon else np.zeros((0, 2), dtype=int)
+        feet = self.scene.foot_geoms
+        touch = np.zeros(4, dtype=bool)
+        wall = False
+        for g1, g2 in geoms:
+            if g1 in self.wall or g2 in self.wall:
+                wall = True
+            for k in range(4):
+                if (g1 == feet[k] and g2 in self.world_geoms) or (g2 == feet[k] and g1 in self.world_geoms):
+                    touch[k] = True
+        return touch, wall
+
+    def tray_contacts(self, R_tray: np.ndarray, p_tray: np.ndarray, p_obj: np.ndarray, forces, points, wrench) -> int:
+        """Fill the simulator's tray-on-object forces/points (tray frame) and the net wrench; return count."""
+        sc, m, d = self.scene, self.scene.model, self.scene.data
+        forces[:] = 0.0
+        points[:] = 0.0
+        k = 0
+        f_tot, t_tot = np.zeros(3), np.zeros(3)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            pair = {c.geom1, c.geom2}
+            if pair != {sc.tray_geom, sc.object_geom}:
+                continue
+            mujoco.mj_contactForce(m, d, i, self._f6)
+            frame = c.frame.reshape(3, 3)
+            f_world = frame.T @ self._f6[:3]
+            if c.geom1 == sc.object_geom:  # MuJoCo's force acts on geom2 along the normal (geom1 -> geom2)
+                f_world = -f_world
+            f_tot += f_world
+            t_tot += np.cross(c.pos - p_obj, f_world)
+            if k < MAX_TRAY_CONTACTS:
+                forces[k] = R_tray.T @ f_world
+                points[k] = R_tray.T @ (c.pos - p_tray)
+            k += 1
+        wrench[:3] = R_tray.T @ f_tot
+        wrench[3:] = R_tray.T @ t_tot
+        return k
+
+
+def run_episode(cfg: Config, *, log_path: str | None = None, progress: bool = False, keep_log: bool = False) -> dict:
+    """Run one episode of ``cfg`` and return its summary (the JSON contract of the design)."""
+    t_setup = time.perf_counter()
+    robot = Robot()
+    obj = cfg.object_spec()
+    scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction, timestep=cfg.sim.timestep, robot=robot)
+    ctrl = WholeBodyController(robot, cfg.controller, obj)
+    planner = make_planner(cfg, scene)
+    m, d = scene.model, scene.data
+    reader = SimReader(scene)
+    substeps = int(round(1.0 / (cfg.sim.timestep * cfg.controller.rate_hz)))
+    dt = substeps * cfg.sim.timestep
+    duration = cfg.scenario.duration or (planner.duration + SETTLE_S if planner.duration else DEFAULT_DURATION.get(cfg.scenario.name, 5.0))
+    n_ticks = int(round(duration / dt))
+    log = RunLog(n_ticks, robot.nj)
+    L = log.data
+    reader.read()
+    terms = ctrl.terms
+    terms.update(reader.q, reader.v)
+    state = _planner_state(0.0, reader, terms, scene)
+    planner.reset(state)
+    push = np.asarray(cfg.sim.push_force, float)
+    push_end = cfg.sim.push_start + cfg.sim.push_duration
+    setup_s = time.perf_counter() - t_setup
+
+    wall_t0 = time.perf_counter()
+    last_print = wall_t0
+    stop_reason = ""
+    for k in range(n_ticks):
+        t = k * dt
+        tick0 = time.perf_counter()
+        reader.read()
+        foot_contact, wall = reader.contacts()
+        state = _planner_state(t, reader, terms, scene, foot_contact)
+        refs, contact = planner.update(state)
+        out = ctrl.step(reader.q, reader.v, refs, contact)
+        d.ctrl[reader.smap.ctrl_index] = out.tau
+        tick1 = time.perf_counter()
+        d.xfrc_applied[reader.trunk, :3] = push if cfg.sim.push_start <= t < push_end else 0.0
+        i = log.row()
+        _log_row(L, i, t, scene, reader, ctrl, refs, contact, out, foot_contact, wall)
+        L["tick_us"][i] = (tick1 - tick0) * 1e6
+        log.commit()
+        for _ in range(substeps):
+            mujoco.mj_step(m, d)
+        L["object_acc"][i, :3] = d.qacc[scene.object_qvel : scene.object_qvel + 3]
+        R_obj = d.xmat[scene.object_body].reshape(3, 3)
+        L["object_acc"][i, 3:] = R_obj @ d.qacc[scene.object_qvel + 3 : scene.object_qvel + 6]
+        if progress and time.perf_counter() - last_print > 1.0:
+            last_print = time.perf_counter()
+            print(f"\r  t = {t:6.2f} / {duration:.2f} s   realtime x{t / max(last_print - wall_t0, 1e-9):.2f}   QP failures {ctrl.failures}", end="", file=sys.stderr, flush=True)
+        if _terminal(L, i, scene):
+            stop_reason = "terminal"
+            break
+    wall_s = time.perf_counter() - wall_t0
+    if progress:
+        print(file=sys.stderr)
+    arrays = log.arrays()
+    arrays.update(
+        mu=obj.friction, mass=obj.mass, side=obj.side, dt=dt, scenario=cfg.scenario.name,
+        object_goal=np.asarray(_goal(scene, cfg), float), config_json=json.dumps(cfg.to_dict()),
+    )
+    metrics = compute_metrics(arrays)
+    sim_time = log.n * dt
+    summary = {
+        "status": metrics["status"],
+        "success": metrics["success"],
+        "sim_time_s": sim_time,
+        "wall_time_s": wall_s,
+        "realtime_factor": sim_time / wall_s if wall_s > 0 else float("inf"),
+        **{k: v for k, v in metrics.items() if k not in ("status", "success")},
+        "tick_us": _stats(arrays["tick_us"], ("median", "p99", "max")),
+        "solve_us": _stats(arrays["solve_us"], ("median", "p99", "max")),
+        "stage_us": {s: _stats(arrays[f"{s}_us"], ("median", "p99", "max")) for s in ("terms", "build", "solve", "output")},
+        "deadline_misses": int(np.sum(arrays["tick_us"] > dt * 1e6)),
+        "setup_s": setup_s,
+        "compile_s": ctrl.compiled.compile_time_s,
+        "codegen": ctrl.compiled.mode,
+        "stopped_early": bool(stop_reason),
+        "config": cfg.to_dict(),
+    }
+    if log_path:
+        save_log(arrays, log_path)
+    if keep_log:
+        summary["_log"] = arrays
+    return summary
+
+
+def _goal(scene: Scene, cfg: Config):
+    return scene.course.object_goal if cfg.scenario.name != "stand" else scene.course.object_start
+
+
+def _stats(x: np.ndarray, which) -> dict:
+    x = np.asarray(x, float)
+    if x.size == 0:
+        return {w: float("nan") for w in which}
+    f = {"median": np.median, "p99": lambda a: np.percentile(a, 99), "max": np.max, "mean": np.mean}
+    return {w: float(f[w](x)) for w in which}
+
+
+def _planner_state(t, reader: SimReader, terms, scene: Scene, foot_contact=None) -> PlannerState:
+    d = scene.data
+    oq = scene.object_qpos
+    return PlannerState(
+        t=t,
+        com=terms.com.copy(),
+        com_vel=terms.vcom.copy(),
+        base_pos=d.qpos[reader.smap.qpos_index[:3]].copy(),
+        base_quat=d.qpos[reader.smap.qpos_index[3:7]].copy(),
+        obj_pos=terms.p_obj.copy(),
+        obj_quat=_quat(terms.R_obj),
+        feet=terms.p_feet.T.copy(),
+        foot_contact=np.ones(4, dtype=bool) if foot_contact is None else foot_contact,
+    ) if oq is not None else None
+
+
+def _quat(R: np.ndarray) -> np.ndarray:
+    q = np.empty(4)
+    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R).ravel())
+    return q
+
+
+def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out, foot_contact, wall) -> None:
+    d = scene.data
+    oq, ov = scene.object_qpos, scene.object_qvel
+    L["t"][i] = t
+    L["object_pos"][i] = d.qpos[oq : oq + 3]
+    L["object_quat_wxyz"][i] = d.qpos[oq + 3 : oq + 7]
+    R_obj = d.xmat[scene.object_body].reshape(3, 3)
+    L["object_vel"][i, :3] = d.qvel[ov : ov + 3]
+    L["object_vel"][i, 3:] = R_obj @ d.qvel[ov + 3 : ov + 6]
+    L["object_pos_ref"][i] = refs.obj_pos
+    p_tray = d.site_xpos[reader.tray_site]
+    R_tray = d.site_xmat[reader.tray_site].reshape(3, 3)
+    L["tray_pos"][i] = p_tray
+    mujoco.mju_mat2Quat(reader.quat, d.site_xmat[reader.tray_site])
+    L["tray_quat_wxyz"][i] = reader.quat
+    qi = reader.smap.qpos_index
+    L["base_pos"][i] = d.qpos[qi[:3]]
+    L["base_quat_wxyz"][i] = d.qpos[qi[3:7]]
+    L["com_pos"][i] = ctrl.terms.com
+    L["com_pos_ref"][i] = refs.com_pos
+    L["tray_forces_qp"][i] = out.tray_forces
+    L["ground_forces_qp"][i] = out.ground_forces
+    L["tray_contacts_sim"][i] = reader.tray_contacts(
+        R_tray, p_tray, d.qpos[oq : oq + 3], L["tray_forces_sim"][i], L["tray_points_sim"][i], L["tray_wrench_sim"][i]
+    )
+    L["stance"][i] = contact.stance
+    L["foot_contact"][i] = foot_contact
+    L["feet_pos"][i] = ctrl.terms.p_feet.T
+    L["joint_pos"][i] = reader.q[7:]
+    L["joint_vel"][i] = reader.v[6:]
+    L["tau"][i] = out.tau
+    L["wall_contact"][i] = wall
+    for s in ("terms", "build", "solve", "output"):
+        L[f"{s}_us"][i] = out.timings[s] * 1e6
+    L["qp_status"][i] = 0 if out.success else 1
+
+
+def _terminal(L, i: int, scene: Scene) -> bool:
+    """Stop early on a fall, a drop or a wall contact."""
+    if L["wall_contact"][i] or L["base_pos"][i, 2] < 0.2:
+        return True
+    rel = L["object_pos"][i] - L["tray_pos"][i]
+    return bool(np.linalg.norm(rel) > 2.0 * scene.obj.side + 0.1)

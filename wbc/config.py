@@ -1,0 +1,73 @@
+"""The ``[controller]`` section: every key with its default and a validation that names what is wrong."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from robots.errors import ParameterError, UnknownNameError, require_positive
+
+from .cones import validate_cone
+from .codegen import MODES
+from .tasks.object_task import OBJECT_TASKS
+
+FAILURE_POLICIES = ("hold", "fallback")
+
+
+@dataclass
+class ControllerConfig:
+    """Whole-body QP controller settings (paper IV-C; starting values from the reference facts).
+
+    ``ground_friction`` is the controller's own ground friction coefficient: the blocks' real
+    friction is unknown to it, and the slipperiest block has 0.4. With 0.3 the inner pyramid and the
+    exact cone keep every commanded ground force at least 25 % inside the 0.4 block's cone; the outer
+    k = 4 pyramid reaches 0.3 sqrt(2) = 0.42 only at its corners.
+    """
+
+    solver: str = "daqp"
+    cone: str = "inner"
+    cone_edges: int = 4
+    object_task: str = "consistent"
+    ground_friction: float = 0.3
+    rate_hz: float = 1000.0
+    observer: bool = True
+    observer_gain: float = 50.0
+    codegen: str = "auto"
+    on_failure: str = "hold"
+    fallback_solver: str = "clarabel"
+    residual_tol: float = 1e-4
+    kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
+    kd_com: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
+    kp_base: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
+    kd_base: list = field(default_factory=lambda: [50.0, 50.0, 50.0])
+    kp_object: list = field(default_factory=lambda: [250.0] * 6)
+    kd_object: list = field(default_factory=lambda: [50.0] * 6)
+    kp_swing: float = 250.0
+    kd_swing: float = 50.0
+    q_com: list = field(default_factory=lambda: [50.0] * 6)
+    q_object: list = field(default_factory=lambda: [1000.0] * 3 + [10000.0] * 3)
+    w_swing_slack: float = 1000.0
+    w_joint_slack: float = 1e4
+    w_acc: float = 1e-3
+    w_force: float = 1e-4
+    min_normal_force: float = 2.0
+    normal_force_ramp_s: float = 0.02
+    joint_limit_horizon: float = 0.01
+
+    def validate(self) -> "ControllerConfig":
+        validate_cone(self.cone, self.cone_edges)
+        if self.object_task not in OBJECT_TASKS:
+            raise UnknownNameError("controller.object_task", self.object_task, OBJECT_TASKS)
+        if self.codegen not in MODES:
+            raise UnknownNameError("controller.codegen", self.codegen, MODES)
+        if self.on_failure not in FAILURE_POLICIES:
+            raise UnknownNameError("controller.on_failure", self.on_failure, FAILURE_POLICIES)
+        for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon"):
+            require_positive(f"controller.{key}", getattr(self, key))
+        if self.min_normal_force < 0:
+            raise ParameterError("controller.min_normal_force", self.min_normal_force, "a force >= 0 N")
+        for key, n in (("kp_com", 3), ("kd_com", 3), ("kp_base", 3), ("kd_base", 3), ("kp_object", 6),
+                       ("kd_object", 6), ("q_com", 6), ("q_object", 6)):
+            val = getattr(self, key)
+            if not isinstance(val, (list, tuple)) or len(val) != n or any(float(x) < 0 for x in val):
+                raise ParameterError(f"controller.{key}", val, f"a list of {n} numbers >= 0")
+        return self

@@ -1,0 +1,79 @@
+"""Momentum-based disturbance observer (the paper's reference [33]).
+
+With p = M(q) v the generalized momentum, p_dot = tau_c + C^T v - g + tau_ext, where tau_c is the
+generalized force of the applied torques and of the QP's contact forces (never the simulator's):
+tau_c = S^T tau + J_st^T F_gr - J_c^T F_c. The residual
+
+    r(t) = K_O ( p(t) - p(0) - int_0^t (tau_c + C^T v - g + r) ds )
+
+follows tau_ext as a first-order filter of bandwidth K_O. It is mapped to forces at the four feet
+F_hat (least squares on J_feet^T F_hat = r), split into stance (F_hat_st, used in the CoM cost (7))
+and swing (F_hat_sw, used in the swing command (14)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+
+class MomentumObserver:
+    def __init__(self, model: pin.Model, gain: float, dt: float) -> None:
+        self.model = model
+        self.data = model.createData()
+        self.K = gain
+        self.dt = dt
+        self.r = np.zeros(model.nv)
+        self._integral = np.zeros(model.nv)
+        self._p0: np.ndarray | None = None
+        self._prev = np.zeros(model.nv)  # tau_c + C^T v - g + r of the previous tick
+        self._beta = np.zeros(model.nv)
+
+    def update(self, q: np.ndarray, v: np.ndarray, M: np.ndarray, J_feet: np.ndarray) -> None:
+        """Advance to the state (q, v): integrate the previous tick's terms and recompute r.
+
+        ``M`` is the upper triangle of the mass matrix (as crba fills it). F_hat (the least-squares
+        map of r to the feet) is evaluated inside the compiled QP function.
+        """
+        M = np.triu(M) + np.triu(M, 1).T
+        p = M @ v
+        if self._p0 is None:
+            self._p0 = p.copy()
+        else:
+            self._integral += self._prev * self.dt
+        self.r[:] = self.K * (p - self._p0 - self._integral)
+        C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
+        g = pin.computeGeneralizedGravity(self.model, self.data, q)
+        self._beta[:] = C.T @ v - g
+
+    def record_applied(self, tau_contacts_and_joints: np.ndarray) -> None:
+        """Store tau_c (S^T tau + J_st^T F_gr - J_c^T F_c) applied from this tick to the next."""
+        self._prev[:] = tau_contacts_and_joints + self._beta + self.r
+
+    def base_force_world(self, R_base: np.ndarray) -> np.ndarray:
+        """The residual's base linear part as a force in {W} (a push on the trunk's origin)."""
+        return R_base @ self.r[:3]
+
+    def feet_forces(self, J_feet: np.ndarray) -> np.ndarray:
+        """F_hat (4 x 3, world): least squares on J_feet^T F_hat = r."""
+        return np.linalg.lstsq(J_feet.T, self.r, rcond=None)[0].reshape(4, 3)
+
+    def swing_acceleration(self, M: np.ndarray, J_feet: np.ndarray, stance: np.ndarray) -> np.ndarray:
+        """The observer term J_sw M_c^-1 P J_sw^T F_hat_sw of (14), per foot (4 x 3), zeros in stance."""
+        out = np.zeros((4, 3))
+        if stance.all():
+            return out
+        M = np.triu(M) + np.triu(M, 1).T
+        rows_st = np.repeat(stance, 3)
+        J_st = J_feet[rows_st]
+        nv = M.shape[0]
+        if J_st.shape[0]:
+            P = np.eye(nv) - J_st.T @ np.linalg.solve(J_st @ J_st.T, J_st)
+        else:
+            P = np.eye(nv)
+        Mc = P @ M + np.eye(nv) - P
+        sw = ~stance
+        J_sw = J_feet[~rows_st]
+        f_sw = self.feet_forces(J_feet)[sw].reshape(-1)
+        out[sw] = (J_sw @ np.linalg.solve(Mc, P @ (J_sw.T @ f_sw))).reshape(-1, 3)
+        return out
