@@ -104,8 +104,20 @@ class SimReader:
         return k
 
 
-def run_episode(cfg: Config, *, log_path: str | None = None, progress: bool = False, keep_log: bool = False) -> dict:
-    """Run one episode of ``cfg`` and return its summary (the JSON contract of the design)."""
+def run_episode(
+    cfg: Config,
+    *,
+    log_path: str | None = None,
+    progress: bool = False,
+    keep_log: bool = False,
+    video: str | None = None,
+    view: bool = False,
+) -> dict:
+    """Run one episode of ``cfg`` and return its summary (the JSON contract of the design).
+
+    ``video`` renders an MP4 offscreen; ``view`` opens MuJoCo's passive viewer. Both run outside
+    the timed controller tick but inside the simulation loop's wall time.
+    """
     t_setup = time.perf_counter()
     robot = Robot()
     obj = cfg.object_spec()
@@ -127,6 +139,16 @@ def run_episode(cfg: Config, *, log_path: str | None = None, progress: bool = Fa
     planner.reset(state)
     push = np.asarray(cfg.sim.push_force, float)
     push_end = cfg.sim.push_start + cfg.sim.push_duration
+    recorder = None
+    if video:
+        from .video import VideoRecorder
+
+        recorder = VideoRecorder(m, video)
+    viewer = None
+    if view:
+        from mujoco import viewer as mj_viewer
+
+        viewer = mj_viewer.launch_passive(m, d)
     setup_s = time.perf_counter() - t_setup
 
     wall_t0 = time.perf_counter()
@@ -152,6 +174,12 @@ def run_episode(cfg: Config, *, log_path: str | None = None, progress: bool = Fa
         L["object_acc"][i, :3] = d.qacc[scene.object_qvel : scene.object_qvel + 3]
         R_obj = d.xmat[scene.object_body].reshape(3, 3)
         L["object_acc"][i, 3:] = R_obj @ d.qacc[scene.object_qvel + 3 : scene.object_qvel + 6]
+        if recorder is not None:
+            recorder.maybe_capture(t, d)
+        if viewer is not None:
+            if not viewer.is_running():
+                break
+            viewer.sync()
         if progress and time.perf_counter() - last_print > 1.0:
             last_print = time.perf_counter()
             print(f"\r  t = {t:6.2f} / {duration:.2f} s   realtime x{t / max(last_print - wall_t0, 1e-9):.2f}   QP failures {ctrl.failures}", end="", file=sys.stderr, flush=True)
@@ -159,6 +187,10 @@ def run_episode(cfg: Config, *, log_path: str | None = None, progress: bool = Fa
             stop_reason = "terminal"
             break
     wall_s = time.perf_counter() - wall_t0
+    if recorder is not None:
+        recorder.close()
+    if viewer is not None:
+        viewer.close()
     if progress:
         print(file=sys.stderr)
     arrays = log.arrays()

@@ -24,6 +24,7 @@ SCENES = ("stand", "walk", "course")
 TRAY_HALF_SIDE = 0.1
 OBJECT_BODY = "object"
 OBJECT_JOINT = "object_root"
+OBJECT_START_PENETRATION = 1e-4
 
 # collision bits: robot geoms have contype 2 / conaffinity 1 (no self-collision); world geoms 1 / 2;
 # the object 1 / 1 (touches the world and the robot, the tray only through the explicit pair).
@@ -82,7 +83,8 @@ class Scene:
         mujoco.mj_kinematics(self.model, self.data)
         sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
         R = self.data.site_xmat[sid].reshape(3, 3)
-        p = self.data.site_xpos[sid] + R @ np.array([0.0, 0.0, self.obj.side / 2.0])
+        # 0.1 mm into the tray, so the tray/object contact exists from the first step
+        p = self.data.site_xpos[sid] + R @ np.array([0.0, 0.0, self.obj.side / 2.0 - OBJECT_START_PENETRATION])
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, R.ravel())
         self.data.qpos[self.object_qpos : self.object_qpos + 3] = p

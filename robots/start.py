@@ -17,11 +17,12 @@ _LEFT = (0.0, -0.845, -1.626)
 _RIGHT = (0.0, 0.845, 1.626)
 START_LEGS = {"fl": _LEFT, "bl": _LEFT, "fr": _RIGHT, "br": _RIGHT}
 START_ARM = (0.0, -0.4, 0.0, 0.4, 0.0, 0.0)
+START_PENETRATION = 5e-4
 
 
 def start_configuration(robot: Robot, side: float, object_pos=(0.0, -0.7, 0.8)) -> np.ndarray:
     """Pinocchio configuration q (nq,) of the start: base upright at x = y = 0, feet spheres
-    touching z = 0, arm solved so the object's CoM frame is at ``object_pos`` with the tray level."""
+    0.5 mm into z = 0, arm solved so the object's CoM frame is at ``object_pos`` with the tray level."""
     q = pin.neutral(robot.model)
     joints = np.zeros(robot.nj)
     for leg, vals in START_LEGS.items():
@@ -30,7 +31,9 @@ def start_configuration(robot: Robot, side: float, object_pos=(0.0, -0.7, 0.8)) 
     joints[robot.arm_joint_index] = START_ARM
     q[7:] = joints
     q[2] = 0.0
-    q[2] = -_lowest_foot_point(robot, q)
+    # feet start 0.5 mm into the floor, so the contacts exist from the first step (a foot in the air
+    # at t = 0 would be whipped by the stance torques)
+    q[2] = -_lowest_foot_point(robot, q) - START_PENETRATION
     fid = robot.add_object_frame(side)
     target = np.asarray(object_pos, dtype=float)
     arm = robot.arm_joint_index[[1, 3, 5]] + 7  # shoulder_flexion, elbow_flexion, wrist_flexion

@@ -56,14 +56,15 @@ def test_tray_object_pair_uses_exactly_mu():
 def test_object_starts_on_the_tray_at_p_i(side):
     scene = build_scene("stand", ObjectSpec(side=side))
     d = scene.data
-    assert d.qpos[scene.object_qpos : scene.object_qpos + 3] == pytest.approx([0.0, -0.7, 0.8], abs=1e-9)
+    assert d.qpos[scene.object_qpos : scene.object_qpos + 3] == pytest.approx([0.0, -0.7, 0.8 - 1e-4], abs=1e-9)
     sid = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
     R = d.site_xmat[sid].reshape(3, 3)
     assert R[:, 2] == pytest.approx([0, 0, 1], abs=1e-9)  # level tray
     assert d.site_xpos[sid][2] == pytest.approx(0.8 - side / 2, abs=1e-9)
-    # the feet stand on the floor (sphere bottoms at z = 0), base near the paper's height
+    # the feet stand on the floor (sphere bottoms 0.5 mm into z = 0: in contact from the start)
     for g in scene.foot_geoms:
-        assert d.geom_xpos[g][2] - scene.model.geom_size[g][0] == pytest.approx(0.0, abs=1e-3)
+        assert d.geom_xpos[g][2] - scene.model.geom_size[g][0] == pytest.approx(-5e-4, abs=1e-6)
+    assert d.ncon >= 5  # four feet and the tray/object contact(s)
     assert 0.40 < d.qpos[2] < 0.46
 
 

@@ -11,6 +11,7 @@ import time
 import casadi as ca
 import numpy as np
 
+from ..quiet import quiet_c_stdout, quiet_if
 from .base import QPData, Solution, SolverAdapter
 
 PLUGIN_OPTIONS = {
@@ -24,6 +25,7 @@ PLUGIN_OPTIONS = {
 }
 CANDIDATES = tuple(PLUGIN_OPTIONS)
 WARM_STARTED = {"qpoases", "osqp", "proxqp", "qrqp"}
+NOISY = {"qpoases", "highs"}  # print banners from C
 
 
 class CasadiConicAdapter(SolverAdapter):
@@ -38,7 +40,8 @@ class CasadiConicAdapter(SolverAdapter):
     def _build(self, n: int, m: int) -> None:
         self._n, self._m = n, m
         opts = dict(PLUGIN_OPTIONS.get(self.plugin, {"error_on_fail": False}))
-        self.conic = ca.conic("wbc", self.plugin, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity.dense(m, n)}, opts)
+        with quiet_c_stdout():
+            self.conic = ca.conic("wbc", self.plugin, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity.dense(m, n)}, opts)
         names = [self.conic.name_in(i) for i in range(self.conic.n_in())]
         self._in = {nm: np.zeros(self.conic.nnz_in(i)) for i, nm in enumerate(names)}
         self._out = {self.conic.name_out(i): np.zeros(self.conic.nnz_out(i)) for i in range(self.conic.n_out())}
@@ -73,7 +76,8 @@ class CasadiConicAdapter(SolverAdapter):
             self._in["lam_a0"][:] = self._out["lam_a"]
         t0 = time.perf_counter()
         try:
-            self._trigger()
+            with quiet_if(self.plugin in NOISY):
+                self._trigger()
         except Exception as exc:
             return Solution(None, f"error: {exc}", False, time.perf_counter() - t0, solver=self.name)
         elapsed = time.perf_counter() - t0

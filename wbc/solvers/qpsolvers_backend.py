@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 import qpsolvers
 import scipy.sparse as sp
 
+from ..quiet import quiet_if
 from .base import QPData, Solution, SolverAdapter
 
 # Backends whose qpsolvers interface uses the initial guess.
 WARM_STARTED = {"osqp", "proxqp", "piqp", "highs", "qpalm", "gurobi", "mosek", "scs"}
+NOISY = {"highs"}  # prints a banner from C
 # Solver options: quiet, and tolerances tight enough for the closed loop.
 OPTIONS = {
     "osqp": dict(eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polish=True, verbose=False),
@@ -46,7 +49,11 @@ class QpsolversAdapter(SolverAdapter):
             problem.A = sp.csc_matrix(problem.A) if problem.A is not None else None
         t0 = time.perf_counter()
         try:
-            sol = qpsolvers.solve_problem(problem, solver=self.backend, initvals=x0 if self.supports_warm_start else None, **self.options)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                with quiet_if(self.backend in NOISY):
+                    init = x0 if self.supports_warm_start else None
+                    sol = qpsolvers.solve_problem(problem, solver=self.backend, initvals=init, **self.options)
         except Exception as exc:  # a backend error is a failed solve, never a crash
             return Solution(None, f"error: {type(exc).__name__}: {exc}", False, time.perf_counter() - t0, solver=self.name)
         elapsed = time.perf_counter() - t0

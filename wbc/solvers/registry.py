@@ -8,12 +8,14 @@ and it solves a tiny QP; the check runs once per process.
 
 from __future__ import annotations
 
+import warnings
 from functools import lru_cache
 
 import numpy as np
 
 from robots.errors import UnknownNameError, WaiterError
 
+from ..quiet import quiet_c_stdout
 from .base import QPData, SolverAdapter
 from .casadi_conic import CANDIDATES as CASADI_PLUGINS
 from .casadi_conic import CasadiConicAdapter
@@ -71,7 +73,9 @@ def usable_solvers() -> tuple[str, ...]:
     ok = []
     for name in _candidates():
         try:
-            sol = _factory(name).solve(qp)
+            with quiet_c_stdout(), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                sol = _factory(name).solve(qp)
         except Exception:
             continue
         if sol.success and np.allclose(sol.x, expected, atol=1e-4):

@@ -17,7 +17,7 @@ class Regularization(QPTerm):
 
     name = "regularization"
 
-    def __init__(self, w_acc: float = 1e-3, w_force: float = 1e-4, eps: float = 1e-8) -> None:
+    def __init__(self, w_acc: float = 1e-3, w_force: float = 1e-4, eps: float = 1e-6) -> None:
         self.w_acc, self.w_force, self.eps = w_acc, w_force, eps
 
     def build(self, qp, sym) -> None:

@@ -1,0 +1,90 @@
+"""The ``waiter`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from robots.errors import WaiterError
+
+
+def _jsonable(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return None if math.isnan(x) else (1e308 if x > 0 else -1e308)
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    return x
+
+
+def cmd_solvers(args) -> int:
+    from wbc.solvers import usable_solvers
+
+    for name in usable_solvers():
+        print(name)
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .config import load_config
+    from .scenario import run_episode
+
+    cfg = load_config(args.config, args.set or [])
+    summary = run_episode(cfg, log_path=args.log, progress=not args.quiet, keep_log=bool(args.plots or args.video),
+                          video=args.video, view=args.view)
+    log = summary.pop("_log", None)
+    if args.plots and log is not None:
+        from .episode_plots import plot_episode
+
+        for p in plot_episode(log, args.plots):
+            print(f"plot: {p}", file=sys.stderr)
+    _print_summary(summary)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(_jsonable(summary), fh, indent=2)
+    return 0 if summary["success"] else 1
+
+
+def _print_summary(s: dict) -> None:
+    c = s["config"]
+    print(f"scenario {c['scenario']['name']}  solver {c['controller']['solver']}  cone {c['controller']['cone']}"
+          f" k={c['controller']['cone_edges']}  object m={c['object']['mass']} mu={c['object']['friction']} d={c['object']['side']}")
+    print(f"status {s['status']}  sim {s['sim_time_s']:.2f} s  wall {s['wall_time_s']:.2f} s  realtime x{s['realtime_factor']:.2f}  setup {s['setup_s']:.1f} s")
+    print(f"R {s['R']:.4f}  R_sim {s['R_sim']:.4f}  T {s['T']:.4f} m  S {s['S']:.3f}  slip {s['slip_max_m'] * 1e3:.3f} mm"
+          f"  goal error {s['object_goal_error_m'] * 1e3:.1f} mm  QP failures {s['qp_failures']}  peak |q_dot| {s['peak_joint_speed']:.2f} rad/s")
+    t, v = s["tick_us"], s["solve_us"]
+    print(f"tick us: median {t['median']:.0f}  p99 {t['p99']:.0f}  max {t['max']:.0f}   solve us: median {v['median']:.0f}  p99 {v['p99']:.0f}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="waiter", description="Whole-body QP control of a legged waiter: run, benchmark, compare.")
+    sub = ap.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("solvers", help="print the usable QP solver names, one per line")
+    s.set_defaults(func=cmd_solvers)
+    r = sub.add_parser("run", help="run one episode and print its summary")
+    r.add_argument("config", nargs="?", help="TOML config file (defaults for every missing key)")
+    r.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
+    r.add_argument("--json", metavar="FILE", help="write the summary as JSON")
+    r.add_argument("--log", metavar="FILE", help="write the run log (.npz)")
+    r.add_argument("--plots", metavar="DIR", help="write the episode's figures (PNG + SVG)")
+    r.add_argument("--video", metavar="FILE", help="render an MP4 offscreen (MUJOCO_GL=egl)")
+    r.add_argument("--view", action="store_true", help="open the MuJoCo viewer")
+    r.add_argument("--quiet", action="store_true", help="no progress line")
+    r.set_defaults(func=cmd_run)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except WaiterError as exc:
+        print(f"waiter: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
