@@ -10,6 +10,7 @@ frame); ``tray_forces_sim`` and ``tray_points_sim`` (T x 8 x 3, the simulator's 
 forces and points, tray frame, zero-padded; ``tray_contacts_sim`` their count); ``stance`` and
 ``foot_contact`` (T x 4 bool: commanded stance, simulator contact); ``feet_pos`` (T x 4 x 3);
 ``joint_pos``, ``joint_vel``, ``tau`` (T x n, Pinocchio joint order); ``wall_contact`` (T bool);
+``observer_base_force`` (T x 3, the observer's estimate of an external force at the trunk, {W});
 ``tick_us``, ``terms_us``, ``build_us``, ``solve_us``, ``output_us`` (controller timings);
 ``qp_status`` (0 = solved, 1 = failed). Scalars: ``mu``, ``mass``, ``side``, ``dt``,
 ``object_goal`` (3), ``scenario``, ``config_json``.
@@ -36,7 +37,7 @@ class RunLog:
             "tray_forces_qp": (4, 3), "ground_forces_qp": (4, 3), "tray_wrench_sim": (6,),
             "tray_forces_sim": (MAX_TRAY_CONTACTS, 3), "tray_points_sim": (MAX_TRAY_CONTACTS, 3),
             "tray_contacts_sim": (), "feet_pos": (4, 3), "joint_pos": (nj,), "joint_vel": (nj,), "tau": (nj,),
-            "tick_us": (), "terms_us": (), "build_us": (), "solve_us": (), "output_us": (),
+            "observer_base_force": (3,), "tick_us": (), "terms_us": (), "build_us": (), "solve_us": (), "output_us": (),
         }
         self.data = {k: np.zeros((n, *s)) for k, s in shapes.items()}
         for k in ("stance", "foot_contact"):

@@ -112,17 +112,19 @@ def run_episode(
     keep_log: bool = False,
     video: str | None = None,
     view: bool = False,
+    extra_terms: list | tuple = (),
 ) -> dict:
     """Run one episode of ``cfg`` and return its summary (the JSON contract of the design).
 
     ``video`` renders an MP4 offscreen; ``view`` opens MuJoCo's passive viewer. Both run outside
-    the timed controller tick but inside the simulation loop's wall time.
+    the timed controller tick but inside the simulation loop's wall time. ``extra_terms`` are user
+    QP terms (:class:`wbc.tasks.QPTerm`) added to the controller's QP.
     """
     t_setup = time.perf_counter()
     robot = Robot()
     obj = cfg.object_spec()
     scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction, timestep=cfg.sim.timestep, robot=robot)
-    ctrl = WholeBodyController(robot, cfg.controller, obj)
+    ctrl = WholeBodyController(robot, cfg.controller, obj, extra_terms)
     planner = make_planner(cfg, scene)
     m, d = scene.model, scene.data
     reader = SimReader(scene)
@@ -290,6 +292,8 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     L["joint_vel"][i] = reader.v[6:]
     L["tau"][i] = out.tau
     L["wall_contact"][i] = wall
+    if ctrl.observer is not None:
+        L["observer_base_force"][i] = ctrl.observer.base_force_world(ctrl.terms.R_base)
     for s in ("terms", "build", "solve", "output"):
         L[f"{s}_us"][i] = out.timings[s] * 1e6
     L["qp_status"][i] = 0 if out.success else 1

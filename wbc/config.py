@@ -34,7 +34,8 @@ class ControllerConfig:
     codegen: str = "auto"
     on_failure: str = "hold"
     fallback_solver: str = "clarabel"
-    residual_tol: float = 1e-4
+    residual_tol: float = 1e-6
+    """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
     kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
     kd_com: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
     kp_base: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])

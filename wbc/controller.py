@@ -135,10 +135,11 @@ class WholeBodyController:
         self.compiled()
         t2 = time.perf_counter()
         sol = self.solver.solve(self.qp, self._x)
-        ok = sol.success and sol.primal_residual <= self.config.residual_tol
+        tol = self.config.residual_tol * self.qp.scale()
+        ok = sol.success and sol.primal_residual <= tol
         if not ok and self.fallback is not None:
             sol = self.fallback.solve(self.qp, None)
-            ok = sol.success and sol.primal_residual <= self.config.residual_tol
+            ok = sol.success and sol.primal_residual <= tol
         t3 = time.perf_counter()
         if ok:
             x = sol.x

@@ -53,6 +53,15 @@ class QPData:
             r.append(np.max(np.linalg.norm(s[:, 1:], axis=1) - s[:, 0]))
         return float(max(r))
 
+    def scale(self) -> float:
+        """1 + the largest finite right-hand side or bound: the unit of the relative residual."""
+        parts = [np.abs(a[np.isfinite(a)]) for a in (self.b_eq, self.l_in, self.u_in, self.lbz, self.ubz, self.b_soc)]
+        return 1.0 + float(max((p.max() for p in parts if p.size), default=0.0))
+
+    def relative_residual(self, x: np.ndarray) -> float:
+        """:meth:`primal_residual` divided by :meth:`scale`."""
+        return self.primal_residual(x) / self.scale()
+
     def objective(self, x: np.ndarray) -> float:
         return float(0.5 * x @ self.H @ x + self.g @ x)
 

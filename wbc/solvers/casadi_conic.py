@@ -23,7 +23,10 @@ PLUGIN_OPTIONS = {
     "highs": {"highs": {"output_flag": False}, "error_on_fail": False},
     "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
 }
-CANDIDATES = tuple(PLUGIN_OPTIONS)
+# CasADi 3.8.2's piqp plugin stops at its iteration limit on this project's whole-body QPs (fixed
+# bounds and free slacks; qpsolvers' piqp solves the same QPs), so it is not offered.
+BROKEN = {"piqp"}
+CANDIDATES = tuple(p for p in PLUGIN_OPTIONS if p not in BROKEN)
 WARM_STARTED = {"qpoases", "osqp", "proxqp", "qrqp"}
 NOISY = {"qpoases", "highs"}  # print banners from C
 

@@ -25,9 +25,7 @@ class ClarabelAdapter(SolverAdapter):
     def __init__(self) -> None:
         self.settings = clarabel.DefaultSettings()
         self.settings.verbose = False
-        self.settings.tol_gap_abs = 1e-9
-        self.settings.tol_gap_rel = 1e-9
-        self.settings.tol_feas = 1e-9
+        self.settings.max_iter = 100
 
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
         n = qp.n
@@ -51,11 +49,13 @@ class ClarabelAdapter(SolverAdapter):
             return Solution(None, f"error: {exc}", False, time.perf_counter() - t0, solver=self.name)
         elapsed = time.perf_counter() - t0
         status = str(res.status)
-        ok = status.endswith("Solved") and "Almost" not in status
-        x = np.asarray(res.x) if ok else None
+        x = np.asarray(res.x)
+        # "AlmostSolved" (reduced accuracy) is returned as a solution; callers check its residual
+        ok = status in ("Solved", "AlmostSolved") and bool(np.all(np.isfinite(x)))
+        x = x if ok else None
         return Solution(
             x,
-            "optimal" if ok else status,
+            ("optimal" if status == "Solved" else "almost_solved") if ok else status,
             ok,
             float(res.solve_time or elapsed),
             iterations=int(res.iterations),

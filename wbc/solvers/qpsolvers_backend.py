@@ -40,10 +40,14 @@ class QpsolversAdapter(SolverAdapter):
         up, lo = np.isfinite(qp.u_in), np.isfinite(qp.l_in)
         G = np.vstack([qp.A_in[up], -qp.A_in[lo]])
         h = np.concatenate([qp.u_in[up], -qp.l_in[lo]])
-        problem = qpsolvers.Problem(
-            qp.H, qp.g, G, h, qp.A_eq if qp.b_eq.size else None, qp.b_eq if qp.b_eq.size else None,
-            qp.lbz, qp.ubz,
-        )
+        # fixed variables (lb = ub, e.g. a swinging foot's force) become equality rows: two opposite
+        # bounds on one variable are degenerate for several active-set back ends (quadprog)
+        fixed = qp.lbz == qp.ubz
+        A = np.vstack([qp.A_eq, np.eye(qp.n)[fixed]])
+        b = np.concatenate([qp.b_eq, qp.lbz[fixed]])
+        lb = np.where(fixed, -np.inf, qp.lbz)
+        ub = np.where(fixed, np.inf, qp.ubz)
+        problem = qpsolvers.Problem(qp.H, qp.g, G, h, A if b.size else None, b if b.size else None, lb, ub)
         if self.sparse:
             problem.P, problem.G = sp.csc_matrix(problem.P), sp.csc_matrix(problem.G)
             problem.A = sp.csc_matrix(problem.A) if problem.A is not None else None

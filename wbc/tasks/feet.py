@@ -44,7 +44,10 @@ class FootContacts(QPTerm):
         qp.set_bounds("gamma", ca.vertcat(*gamma_lo), ca.vertcat(*gamma_hi))
         qp.add_cost(gamma, qp.param("w_swing"))
         qp.set_bounds("lambda_gr", ca.vertcat(*lam_lo), ca.vertcat(*lam_hi))
-        qp.add_inequality(sym.F_gr[2, :].T, sym.stance * p["f_min"], np.inf)
+        # minimum normal force in stance; no row for a swinging foot (its force is fixed to zero, and
+        # a redundant 0 >= 0 row is degenerate for dual active-set solvers)
+        f_min = ca.vertcat(*[ca.if_else(sym.stance[i] > 0.5, p["f_min"][i], -ca.inf) for i in range(sym.n_feet)])
+        qp.add_inequality(sym.F_gr[2, :].T, f_min, np.inf)
 
     def setup(self, params) -> None:
         params["w_swing"][:] = self.w_slack
