@@ -25,7 +25,9 @@ class ClarabelAdapter(SolverAdapter):
     def __init__(self) -> None:
         self.settings = clarabel.DefaultSettings()
         self.settings.verbose = False
-        self.settings.max_iter = 100
+        # tight targets: on these QPs Clarabel then ends "AlmostSolved" with residuals ~1e-16,
+        # where its default targets leave 1e-3 violations
+        self.settings.tol_gap_abs = self.settings.tol_gap_rel = self.settings.tol_feas = 1e-10
 
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
         n = qp.n
