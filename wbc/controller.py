@@ -6,6 +6,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from robots import ObjectSpec, Robot
 
@@ -122,7 +123,7 @@ class WholeBodyController:
         terms.update(q, v)
         obs = self.observer
         if obs is not None:
-            obs.update(q, v, terms.M, terms.J_feet)
+            obs.update(q, v)
             self._refs["r_obs"][:] = obs.r
             if not contact.stance.all():
                 self._refs["obs_swing"][:] = obs.swing_acceleration(terms.M, terms.J_feet, contact.stance).T
@@ -153,8 +154,8 @@ class WholeBodyController:
         if obs is not None:
             # S^T tau + J_st^T F_gr - J_c^T F_c equals M v_dot + h by (9)/(13) at the QP's optimum
             # (the torques are the actuated rows of the same expression)
-            x = self._x if self._x is not None else np.zeros(self.layout.size)
-            obs.record_applied(self._M_full() @ x[: self.robot.nv] + terms.h)
+            vdot = self._x[: self.robot.nv] if self._x is not None else np.zeros(self.robot.nv)
+            obs.record_applied(pin.rnea(self.robot.model, obs.data, q, v, vdot))
         t4 = time.perf_counter()
         return TickOutput(
             self.tau, status, ok, self._tray, self._ground, sol,
@@ -182,11 +183,6 @@ class WholeBodyController:
         lam_b = x[L.slice("lambda_b")].reshape(4, cols)
         self._ground[:] = lam_gr @ self.cones.gen_gr.T
         self._tray[:] = lam_b @ self.cones.gen_b.T
-
-    def _M_full(self) -> np.ndarray:
-        """The symmetric mass matrix from crba's upper triangle."""
-        M = self.terms.M
-        return np.triu(M) + np.triu(M, 1).T
 
     def contact_state(self, stance=None) -> ContactState:
         """A ContactState with the configured minimum normal force on stance feet."""

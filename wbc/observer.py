@@ -28,22 +28,21 @@ class MomentumObserver:
         self._p0: np.ndarray | None = None
         self._prev = np.zeros(model.nv)  # tau_c + C^T v - g + r of the previous tick
         self._beta = np.zeros(model.nv)
+        self._zero = np.zeros(model.nv)
 
-    def update(self, q: np.ndarray, v: np.ndarray, M: np.ndarray, J_feet: np.ndarray) -> None:
+    def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Advance to the state (q, v): integrate the previous tick's terms and recompute r.
 
-        ``M`` is the upper triangle of the mass matrix (as crba fills it). F_hat (the least-squares
-        map of r to the feet) is evaluated inside the compiled QP function.
+        F_hat (the least-squares map of r to the feet) is evaluated inside the compiled QP function.
         """
-        M = np.triu(M) + np.triu(M, 1).T
-        p = M @ v
+        g = pin.computeGeneralizedGravity(self.model, self.data, q)
+        p = pin.rnea(self.model, self.data, q, self._zero, v) - g  # M v
         if self._p0 is None:
             self._p0 = p.copy()
         else:
             self._integral += self._prev * self.dt
         self.r[:] = self.K * (p - self._p0 - self._integral)
         C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
-        g = pin.computeGeneralizedGravity(self.model, self.data, q)
         self._beta[:] = C.T @ v - g
 
     def record_applied(self, tau_contacts_and_joints: np.ndarray) -> None:

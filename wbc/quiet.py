@@ -3,8 +3,20 @@
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import sys
+
+try:
+    _LIBC = ctypes.CDLL(None)
+except OSError:  # pragma: no cover - no C library handle on this platform
+    _LIBC = None
+
+
+def _flush_c_stdio() -> None:
+    """Flush C's stdio buffers, so text written while redirected goes to the redirect target."""
+    if _LIBC is not None:
+        _LIBC.fflush(None)
 
 
 @contextlib.contextmanager
@@ -19,9 +31,11 @@ def quiet_c_stdout():
     saved = os.dup(fd)
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
+        _flush_c_stdio()
         os.dup2(devnull, fd)
         yield
     finally:
+        _flush_c_stdio()
         os.dup2(saved, fd)
         os.close(saved)
         os.close(devnull)

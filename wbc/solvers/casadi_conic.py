@@ -20,7 +20,7 @@ PLUGIN_OPTIONS = {
     "osqp": {"osqp": {"verbose": False, "eps_abs": 1e-7, "eps_rel": 1e-7, "polish": True, "max_iter": 20000}, "error_on_fail": False},
     "proxqp": {"proxqp": {"eps_abs": 1e-8}, "error_on_fail": False},
     "piqp": {"piqp": {"verbose": False}, "error_on_fail": False},
-    "highs": {"highs": {"output_flag": False}, "error_on_fail": False},
+    "highs": {"highs": {"output_flag": False, "time_limit": 0.1, "qp_iteration_limit": 20000}, "error_on_fail": False},
     "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
 }
 # CasADi 3.8.2's piqp plugin stops at its iteration limit on this project's whole-body QPs (fixed

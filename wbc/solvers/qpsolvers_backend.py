@@ -21,7 +21,7 @@ OPTIONS = {
     "proxqp": dict(eps_abs=1e-8, eps_rel=0.0, verbose=False),
     "piqp": dict(verbose=False),
     "clarabel": dict(verbose=False),
-    "highs": dict(verbose=False, log_to_console=False, output_flag=False),
+    "highs": dict(verbose=False, log_to_console=False, output_flag=False, time_limit=0.1, qp_iteration_limit=20000),
     "scs": dict(verbose=False, eps_abs=1e-7, eps_rel=1e-7),
 }
 

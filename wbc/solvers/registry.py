@@ -1,8 +1,8 @@
 """Which solver names are usable here, what each supports, and the factory ``make_solver``.
 
 Names: every installed qpsolvers backend by its own name (``daqp``, ``piqp``, ``proxqp``, ``osqp``,
-``quadprog``, ``highs``, ...), ``clarabel`` through Clarabel's own API (QPs and second-order
-cones), and CasADi conic plugins as ``casadi:<plugin>``. A name is usable when its package imports
+``quadprog``, ``highs``, ...; ``daqp`` and ``clarabel`` go through their own APIs: DAQP's is the
+fastest path, Clarabel's takes second-order cones), and CasADi conic plugins as ``casadi:<plugin>``. A name is usable when its package imports
 and it solves a tiny QP; the check runs once per process.
 """
 
@@ -20,6 +20,7 @@ from .base import QPData, SolverAdapter
 from .casadi_conic import CANDIDATES as CASADI_PLUGINS
 from .casadi_conic import CasadiConicAdapter
 from .clarabel_conic import ClarabelAdapter
+from .daqp_direct import DaqpAdapter
 from .qpsolvers_backend import QpsolversAdapter
 
 SOC_SOLVERS = ("clarabel",)
@@ -28,6 +29,8 @@ SOC_SOLVERS = ("clarabel",)
 def _factory(name: str) -> SolverAdapter:
     if name == "clarabel":
         return ClarabelAdapter()
+    if name == "daqp":
+        return DaqpAdapter()
     if name.startswith("casadi:"):
         return CasadiConicAdapter(name.split(":", 1)[1])
     return QpsolversAdapter(name)

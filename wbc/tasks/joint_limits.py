@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import casadi as ca
-import numpy as np
 
 from .base import QPTerm
 
 
 class JointLimits(QPTerm):
-    """ddq_lo - s <= q_ddot <= ddq_hi + s, s >= 0 penalised (weight ``w_slack``).
+    """ddq_lo <= q_ddot + s <= ddq_hi with a free slack s penalised (weight ``w_slack``): one
+    two-sided row per joint; s is zero inside the bounds and absorbs (at a cost) what must exceed them.
 
     From position over the horizon H: q + q_dot H + q_ddot H^2 / 2 inside [q_lo, q_hi]; from speed
     over H_v: |q_dot + q_ddot H_v| <= v_max. The bounds are the tighter of the two; the slack keeps
@@ -29,11 +29,8 @@ class JointLimits(QPTerm):
         H, Hv = self.H, self.Hv
         qdd_hi = ca.fmin(2.0 * (hi - q - qd * H) / H**2, (vmax - qd) / Hv)
         qdd_lo = ca.fmax(2.0 * (lo - q - qd * H) / H**2, (-vmax - qd) / Hv)
-        qdd = sym.v_dot[6:]
         s = qp.var("s_q")
-        qp.add_inequality(qdd + s, qdd_lo, np.inf)
-        qp.add_inequality(qdd - s, -np.inf, qdd_hi)
-        qp.set_bounds("s_q", 0.0, np.inf)
+        qp.add_inequality(sym.v_dot[6:] + s, qdd_lo, qdd_hi)
         qp.add_cost(s, qp.param("w_joint_slack"))
 
     def setup(self, params) -> None:
