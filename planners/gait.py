@@ -1,0 +1,88 @@
+"""Foot scheduler: a trot with four-leg stance phases (paper IV-B, V-A).
+
+A cycle is: four-leg stance (``stance_s``, 0.15 s), swing of the diagonal pair (fl, br) for
+``swing_s`` (0.115 s), four-leg stance, swing of (fr, bl); 0.53 s a cycle. A swing ends early when
+both swinging feet touch down after at least ``min_swing_fraction`` of the swing; a late touchdown
+extends the swing (the feet keep descending) by at most ``max_extension_s``. The minimum normal force
+of a stance foot ramps from 0 to ``f_min`` over ``ramp_s`` after touchdown and back to 0 over the
+last ``ramp_s`` before lift-off.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+PAIRS = ((0, 3), (1, 2))  # (fl, br), (fr, bl) in the order fl, fr, bl, br
+
+
+@dataclass
+class GaitPhase:
+    """The scheduler's answer at one instant."""
+
+    stance: np.ndarray  # (4,) bool
+    min_normal_force: np.ndarray  # (4,)
+    swing_pair: tuple[int, int] | None
+    swing_start: float
+    swing_phase: float  # 0..1 of the nominal swing (may exceed 1 during an extension)
+    step_index: int
+
+
+class TrotScheduler:
+    def __init__(self, stance_s: float = 0.15, swing_s: float = 0.115, f_min: float = 2.0, ramp_s: float = 0.02,
+                 min_swing_fraction: float = 0.6, max_extension_s: float = 0.06, start_s: float = 0.3,
+                 stop_s: float = float("inf")) -> None:
+        self.stance_s, self.swing_s = stance_s, swing_s
+        self.f_min, self.ramp_s = f_min, ramp_s
+        self.min_swing_fraction, self.max_extension_s = min_swing_fraction, max_extension_s
+        self.start_s, self.stop_s = start_s, stop_s
+        self._phase_start = start_s  # start of the current stance phase
+        self._swinging: tuple[int, int] | None = None
+        self._swing_start = 0.0
+        self._touchdown = np.full(4, -np.inf)
+        self._step = 0
+        self.early_touchdowns = 0
+        self.late_touchdowns = 0
+
+    @property
+    def cycle_s(self) -> float:
+        return 2.0 * (self.stance_s + self.swing_s)
+
+    def next_swing(self) -> tuple[tuple[int, int], float]:
+        """The pair that swings next and its nominal start time."""
+        return PAIRS[self._step % 2], max(self._phase_start, self.start_s) + self.stance_s
+
+    def update(self, t: float, contact: np.ndarray) -> GaitPhase:
+        """Advance the schedule to time t given the simulator's foot contacts."""
+        if self._swinging is not None:
+            elapsed = t - self._swing_start
+            touched = bool(np.all(contact[list(self._swinging)]))
+            if (touched and elapsed >= self.min_swing_fraction * self.swing_s) or elapsed >= self.swing_s + self.max_extension_s:
+                if elapsed < self.swing_s - 1e-9:
+                    self.early_touchdowns += 1
+                elif elapsed > self.swing_s + 1e-9:
+                    self.late_touchdowns += 1
+                for i in self._swinging:
+                    self._touchdown[i] = t
+                self._swinging = None
+                self._phase_start = t
+                self._step += 1
+            elif elapsed >= self.swing_s and touched:
+                pass
+        elif t >= self.start_s and t < self.stop_s and t - self._phase_start >= self.stance_s:
+            self._swinging = PAIRS[self._step % 2]
+            self._swing_start = t
+        stance = np.ones(4, dtype=bool)
+        fmin = np.full(4, self.f_min)
+        since_td = np.clip((t - self._touchdown) / self.ramp_s, 0.0, 1.0)
+        fmin *= since_td
+        if self._swinging is not None:
+            stance[list(self._swinging)] = False
+            fmin[list(self._swinging)] = 0.0
+        elif t >= self.start_s and t < self.stop_s:
+            to_lift = self._phase_start + self.stance_s - t
+            nxt = list(PAIRS[self._step % 2])
+            fmin[nxt] *= np.clip(to_lift / self.ramp_s, 0.0, 1.0)
+        phase = (t - self._swing_start) / self.swing_s if self._swinging is not None else 0.0
+        return GaitPhase(stance, fmin, self._swinging, self._swing_start, phase, self._step)

@@ -1,0 +1,194 @@
+"""Object trajectory planners: ``paper`` (artificial potentials + cubic splines) and ``quintic``.
+
+Both plan in the vertical plane of the path (the course runs along -y at x = 0): the object keeps
+its start height except where the scene's wall forces it under the lintel, with the object's top
+and the robot 2 cm clear of it. The time law along the path is a smooth ramp to the cruise speed.
+
+- ``paper``: an elastic band z_i(y_i) relaxed in an artificial potential: attraction to the start
+  height, a repulsive barrier (1/rho - 1/rho0)^2 from the lintel (rho: vertical distance below the
+  highest allowed position of the object's CoM), a smoothing term; the relaxed waypoints are
+  interpolated by cubic splines z(y) (a sequence of cubic segments), composed with the time law.
+- ``quintic``: minimum-jerk quintic segments between a few waypoints of the same geometry (start,
+  dip entry, dip, dip exit, goal), each with zero velocity and acceleration in z at its ends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from robots.course import Course
+from robots.errors import ParameterError, UnknownNameError
+
+GRAVITY = 9.81
+OBJECT_PLANNERS = ("paper", "quintic")
+
+
+@dataclass
+class PathSpec:
+    start: np.ndarray
+    goal: np.ndarray
+    speed: float
+    clearance: float = 0.02
+    ramp_s: float = 2.0
+    start_delay_s: float = 0.5
+
+
+def allowed_height(course: Course, y: np.ndarray, side: float, clearance: float, y_pad: float = 0.0) -> np.ndarray:
+    """Highest allowed z of the object's CoM at each y (inf where no obstacle is above); ``y_pad``
+    widens the obstacle's span (the band's node spacing, so the spline between nodes stays clear)."""
+    zmax = np.full_like(y, np.inf, dtype=float)
+    w = course.wall
+    if w is None:
+        return zmax
+    lo, hi = w.y_range
+    half = side / 2.0 + clearance + y_pad
+    inside = (y > lo - half) & (y < hi + half)
+    zmax[inside] = w.gap_height - clearance - side / 2.0
+    return zmax
+
+
+def relax_band(y: np.ndarray, z_nom: float, zmax: np.ndarray, iters: int = 20000, rho0: float = 0.08,
+               eta: float = 1e-5, k_att: float = 4.0, k_smooth: float = 300.0) -> np.ndarray:
+    """Gradient descent of the elastic band in the potential; endpoints fixed at z_nom."""
+    z = np.minimum(z_nom, np.where(np.isfinite(zmax), zmax - 0.5 * rho0, z_nom))
+    for _ in range(iters):
+        rho = np.where(np.isfinite(zmax), zmax - z, np.inf)
+        near = rho < rho0
+        grad = k_att * (z - z_nom)
+        r = np.where(near, np.maximum(rho, 1e-4), 1.0)
+        grad = grad + np.where(near, eta * (1.0 / r - 1.0 / rho0) / r**2, 0.0)  # d/dz of the barrier
+        lap = np.zeros_like(z)
+        lap[1:-1] = 2 * z[1:-1] - z[:-2] - z[2:]
+        grad = grad + k_smooth * lap
+        step = 0.4 / (k_att + 4 * k_smooth)
+        z_new = z - np.clip(step * grad, -1e-3, 1e-3)  # at most 1 mm a step: the barrier is stiff
+        z_new[0] = z_new[-1] = z_nom
+        z = np.minimum(z_new, np.where(np.isfinite(zmax), zmax - 5e-3, np.inf))  # 5 mm spline allowance
+    return z
+
+
+class TimeLaw:
+    """s(t) from 0 to L: smooth (quintic) ramp-up to ``speed``, cruise, ramp-down."""
+
+    def __init__(self, length: float, speed: float, ramp_s: float, delay_s: float) -> None:
+        self.L, self.v, self.Tr, self.t0 = length, speed, ramp_s, delay_s
+        ramp_len = speed * ramp_s / 2.0
+        if 2 * ramp_len > length:
+            self.Tr = length / speed
+            ramp_len = length / 2.0
+        self.cruise = (length - 2 * ramp_len) / speed
+        self.duration = delay_s + 2 * self.Tr + self.cruise
+
+    def _ramp(self, tau):  # velocity profile 0 -> v, smoothstep (C2); returns (s, v, a) of the ramp
+        x = np.clip(tau / self.Tr, 0.0, 1.0)
+        vel = self.v * (10 * x**3 - 15 * x**4 + 6 * x**5)
+        pos = self.v * self.Tr * (2.5 * x**4 - 3 * x**5 + x**6)
+        acc = self.v / self.Tr * (30 * x**2 - 60 * x**3 + 30 * x**4)
+        return pos, vel, acc
+
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        tau = t - self.t0
+        if tau <= 0:
+            return 0.0, 0.0, 0.0
+        s1, _, _ = self._ramp(self.Tr)
+        if tau < self.Tr:
+            return self._ramp(tau)
+        if tau < self.Tr + self.cruise:
+            return s1 + self.v * (tau - self.Tr), self.v, 0.0
+        if tau < 2 * self.Tr + self.cruise:
+            p, v, a = self._ramp(self.Tr - (tau - self.Tr - self.cruise))
+            return self.L - p, v, -a
+        return self.L, 0.0, 0.0
+
+
+class ObjectTrajectory:
+    """p(t) = start + s(t) u (horizontal) with z = z(y): position, velocity, acceleration in {W}."""
+
+    name = "object"
+
+    def __init__(self, spec: PathSpec, y_knots: np.ndarray, z_of_y) -> None:
+        self.spec = spec
+        self.start, self.goal = np.asarray(spec.start, float), np.asarray(spec.goal, float)
+        d = self.goal[:2] - self.start[:2]
+        self.length = float(np.linalg.norm(d))
+        self.u = d / self.length
+        self.law = TimeLaw(self.length, spec.speed, spec.ramp_s, spec.start_delay_s)
+        self.y_knots = y_knots
+        self.z_of_y = z_of_y  # callable (s, nu) -> derivative nu of z w.r.t. arc length s
+
+    @property
+    def duration(self) -> float:
+        return self.law.duration
+
+    def __call__(self, t: float):
+        s, sd, sdd = self.law(t)
+        p = np.empty(3)
+        v = np.empty(3)
+        a = np.empty(3)
+        p[:2] = self.start[:2] + s * self.u
+        v[:2] = sd * self.u
+        a[:2] = sdd * self.u
+        z, z1, z2 = self.z_of_y(s, 0), self.z_of_y(s, 1), self.z_of_y(s, 2)
+        p[2], v[2], a[2] = z, z1 * sd, z2 * sd**2 + z1 * sdd
+        return p, v, a
+
+    def sample(self, dt: float = 0.01):
+        """Times and (T, 3) positions, velocities, accelerations."""
+        t = np.arange(0.0, self.duration + dt, dt)
+        P = np.array([self(ti) for ti in t])
+        return t, P[:, 0], P[:, 1], P[:, 2]
+
+
+def plan_object_path(name: str, course: Course, side: float, speed: float, clearance: float = 0.02,
+                     start_delay_s: float = 0.5, ramp_s: float = 2.0) -> ObjectTrajectory:
+    """Plan the object's trajectory from ``course.object_start`` to ``course.object_goal``."""
+    if name not in OBJECT_PLANNERS:
+        raise UnknownNameError("planner.name", name, OBJECT_PLANNERS)
+    if not speed > 0:
+        raise ParameterError("planner.speed", speed, "a speed > 0 m/s")
+    spec = PathSpec(np.asarray(course.object_start, float), np.asarray(course.object_goal, float), speed, clearance, ramp_s, start_delay_s)
+    start, goal = spec.start, spec.goal
+    length = float(np.linalg.norm(goal[:2] - start[:2]))
+    u = (goal[:2] - start[:2]) / length
+    s = np.linspace(0.0, length, 81)
+    y = start[1] + s * u[1]
+    zmax = allowed_height(course, y, side, clearance, y_pad=float(s[1] - s[0]))
+    z_nom = float(start[2])
+    if name == "paper":
+        z = relax_band(s, z_nom, zmax)
+        spline = CubicSpline(s, z, bc_type="clamped")
+        traj = ObjectTrajectory(spec, s, lambda ss, nu: float(spline(np.clip(ss, 0, length), nu)))
+    else:
+        traj = ObjectTrajectory(spec, s, _quintic_profile(s, z_nom, zmax))
+    return traj
+
+
+def _quintic_profile(s: np.ndarray, z_nom: float, zmax: np.ndarray):
+    """Quintic segments z(s): nominal -> dip -> nominal over the obstacle's span, with margins."""
+    blocked = np.isfinite(zmax) & (zmax < z_nom)
+    if not blocked.any():
+        return lambda ss, nu: z_nom if nu == 0 else 0.0
+    z_dip = float(np.min(zmax[blocked])) - 0.005
+    s_in, s_out = float(s[blocked][0]), float(s[blocked][-1])
+    span = max(0.6, 4.0 * (z_nom - z_dip))  # descend over >= 0.6 m
+    knots = [(0.0, z_nom), (max(0.0, s_in - span), z_nom), (s_in, z_dip), (s_out, z_dip), (min(s[-1], s_out + span), z_nom), (float(s[-1]), z_nom)]
+
+    def f(ss, nu):
+        for (a, za), (b, zb) in zip(knots[:-1], knots[1:]):
+            if ss <= b or b == knots[-1][0]:
+                T = b - a
+                if T <= 0:
+                    continue
+                x = min(max((ss - a) / T, 0.0), 1.0)
+                dz = zb - za
+                if nu == 0:
+                    return za + dz * (10 * x**3 - 15 * x**4 + 6 * x**5)
+                if nu == 1:
+                    return dz / T * (30 * x**2 - 60 * x**3 + 30 * x**4)
+                return dz / T**2 * (60 * x - 180 * x**2 + 120 * x**3)
+        return z_nom if nu == 0 else 0.0
+
+    return f
