@@ -44,7 +44,20 @@ class ObjectConfig:
 @dataclass
 class PlannerConfig:
     name: str = "paper"
+    """Object trajectory planner: paper | quintic."""
     speed: float = 0.15
+    """Cruise speed of the object along the path (m/s)."""
+    clearance: float = 0.02
+    """Clearance of the object's top (and the robot) from the wall (m)."""
+    start_delay: float = 0.5
+    ramp: float = 2.0
+    """Seconds to reach the cruise speed (and to stop)."""
+    stance_time: float = 0.15
+    swing_time: float = 0.115
+    step_height: float = 0.05
+    com_drop: float = 0.05
+    """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
+    raibert_gain: float = 0.5
 
 
 @dataclass
@@ -87,6 +100,12 @@ class Config:
         steps = self.sim.timestep * self.controller.rate_hz
         if abs(round(1.0 / steps) - 1.0 / steps) > 1e-9:
             raise ParameterError("controller.rate_hz", self.controller.rate_hz, f"a rate whose period is a whole number of sim.timestep = {self.sim.timestep} s")
+        from planners.object_path import OBJECT_PLANNERS
+
+        if self.planner.name not in OBJECT_PLANNERS:
+            raise UnknownNameError("planner.name", self.planner.name, OBJECT_PLANNERS)
+        for key in ("speed", "stance_time", "swing_time", "ramp"):
+            require_positive(f"planner.{key}", getattr(self.planner, key))
         if len(self.sim.push_force) != 3:
             raise ParameterError("sim.push_force", self.sim.push_force, "a list of 3 numbers (N)")
         return self

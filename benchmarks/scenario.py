@@ -15,8 +15,10 @@ import mujoco
 import numpy as np
 
 from planners import Planner, PlannerState, StandPlanner
+from planners.gait import TrotScheduler
+from planners.object_path import plan_object_path
+from planners.walking import WalkingPlanner
 from robots import Robot, build_scene
-from robots.errors import UnknownNameError
 from robots.scenes import Scene
 from wbc.controller import WholeBodyController
 
@@ -29,10 +31,16 @@ SETTLE_S = 2.0
 
 
 def make_planner(cfg: Config, scene: Scene) -> Planner:
-    """The planner of the scenario: ``stand`` holds the start; walking scenes use ``planner.name``."""
+    """The planner of the scenario: ``stand`` holds the start; ``walk`` and ``course`` carry the
+    object along the trajectory of ``planner.name`` with the trot of ``[planner]``."""
     if cfg.scenario.name == "stand":
         return StandPlanner(cfg.controller.min_normal_force)
-    raise UnknownNameError(f"planner for scenario {cfg.scenario.name!r}", cfg.planner.name, ())
+    pc = cfg.planner
+    traj = plan_object_path(pc.name, scene.course, scene.obj.side, pc.speed, clearance=pc.clearance,
+                            start_delay_s=pc.start_delay, ramp_s=pc.ramp)
+    gait = TrotScheduler(pc.stance_time, pc.swing_time, cfg.controller.min_normal_force, cfg.controller.normal_force_ramp_s,
+                         start_s=pc.start_delay)
+    return WalkingPlanner(traj, gait, step_height=pc.step_height, com_drop=pc.com_drop, raibert_gain=pc.raibert_gain)
 
 
 @dataclass

@@ -5,7 +5,9 @@ A cycle is: four-leg stance (``stance_s``, 0.15 s), swing of the diagonal pair (
 both swinging feet touch down after at least ``min_swing_fraction`` of the swing; a late touchdown
 extends the swing (the feet keep descending) by at most ``max_extension_s``. The minimum normal force
 of a stance foot ramps from 0 to ``f_min`` over ``ramp_s`` after touchdown and back to 0 over the
-last ``ramp_s`` before lift-off.
+last ``ramp_s`` before lift-off. The maximum normal force ramps (linearly) from ``f_peak`` down to
+``f_min`` over the last ``unload_s`` before lift-off and back up over ``unload_s`` after touchdown,
+so the load moves to the other pair without a jump in the torques.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ class GaitPhase:
 
     stance: np.ndarray  # (4,) bool
     min_normal_force: np.ndarray  # (4,)
+    max_normal_force: np.ndarray  # (4,)
     swing_pair: tuple[int, int] | None
     swing_start: float
     swing_phase: float  # 0..1 of the nominal swing (may exceed 1 during an extension)
@@ -32,11 +35,12 @@ class GaitPhase:
 class TrotScheduler:
     def __init__(self, stance_s: float = 0.15, swing_s: float = 0.115, f_min: float = 2.0, ramp_s: float = 0.02,
                  min_swing_fraction: float = 0.6, max_extension_s: float = 0.06, start_s: float = 0.3,
-                 stop_s: float = float("inf")) -> None:
+                 stop_s: float = float("inf"), unload_s: float = 0.04, f_peak: float = 250.0) -> None:
         self.stance_s, self.swing_s = stance_s, swing_s
         self.f_min, self.ramp_s = f_min, ramp_s
         self.min_swing_fraction, self.max_extension_s = min_swing_fraction, max_extension_s
         self.start_s, self.stop_s = start_s, stop_s
+        self.unload_s, self.f_peak = unload_s, f_peak
         self._phase_start = start_s  # start of the current stance phase
         self._swinging: tuple[int, int] | None = None
         self._swing_start = 0.0
@@ -75,8 +79,11 @@ class TrotScheduler:
             self._swing_start = t
         stance = np.ones(4, dtype=bool)
         fmin = np.full(4, self.f_min)
-        since_td = np.clip((t - self._touchdown) / self.ramp_s, 0.0, 1.0)
-        fmin *= since_td
+        fmin *= np.clip((t - self._touchdown) / self.ramp_s, 0.0, 1.0)
+        fmax = np.full(4, np.inf)
+        loading = np.clip((t - self._touchdown) / self.unload_s, 0.0, 1.0)
+        ramping = loading < 1.0
+        fmax[ramping] = self.f_min + (self.f_peak - self.f_min) * loading[ramping]
         if self._swinging is not None:
             stance[list(self._swinging)] = False
             fmin[list(self._swinging)] = 0.0
@@ -84,5 +91,8 @@ class TrotScheduler:
             to_lift = self._phase_start + self.stance_s - t
             nxt = list(PAIRS[self._step % 2])
             fmin[nxt] *= np.clip(to_lift / self.ramp_s, 0.0, 1.0)
+            unloading = np.clip(to_lift / self.unload_s, 0.0, 1.0)
+            if unloading < 1.0:
+                fmax[nxt] = np.minimum(fmax[nxt], self.f_min + (self.f_peak - self.f_min) * unloading)
         phase = (t - self._swing_start) / self.swing_s if self._swinging is not None else 0.0
-        return GaitPhase(stance, fmin, self._swinging, self._swing_start, phase, self._step)
+        return GaitPhase(stance, fmin, fmax, self._swinging, self._swing_start, phase, self._step)

@@ -46,6 +46,11 @@ class ControllerConfig:
     kd_swing: float = 50.0
     q_com: list = field(default_factory=lambda: [50.0] * 6)
     q_object: list = field(default_factory=lambda: [1000.0] * 3 + [10000.0] * 3)
+    """Weights of (8) on G F_c - F_b,ref (object_task = paper), wrench units."""
+    q_object_acc: list = field(default_factory=lambda: [1e4] * 3 + [1e4] * 3)
+    """Weights on a - y, the tray's acceleration error (object_task = consistent): the tray's own
+    rotation must be tracked stiffly (a cube rocks on its edges otherwise), which an M_b-scaled
+    weight (inertia ~ 3e-4 kg m^2) would not do."""
     w_swing_slack: float = 1000.0
     w_joint_slack: float = 1e4
     w_acc: float = 1e-3
@@ -67,7 +72,7 @@ class ControllerConfig:
         if self.min_normal_force < 0:
             raise ParameterError("controller.min_normal_force", self.min_normal_force, "a force >= 0 N")
         for key, n in (("kp_com", 3), ("kd_com", 3), ("kp_base", 3), ("kd_base", 3), ("kp_object", 6),
-                       ("kd_object", 6), ("q_com", 6), ("q_object", 6)):
+                       ("kd_object", 6), ("q_com", 6), ("q_object", 6), ("q_object_acc", 6)):
             val = getattr(self, key)
             if not isinstance(val, (list, tuple)) or len(val) != n or any(float(x) < 0 for x in val):
                 raise ParameterError(f"controller.{key}", val, f"a list of {n} numbers >= 0")

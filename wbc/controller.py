@@ -84,7 +84,8 @@ class WholeBodyController:
             FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing_slack, exact),
             self.cones,
             CentroidalWrench(robot.mass, cfg.kp_com + cfg.kp_base, cfg.kd_com + cfg.kd_base, cfg.q_com),
-            ObjectTask(cfg.object_task, self.obj.mass, self.obj.inertia, cfg.kp_object, cfg.kd_object, cfg.q_object),
+            ObjectTask(cfg.object_task, self.obj.mass, self.obj.inertia, cfg.kp_object, cfg.kd_object,
+                       cfg.q_object if cfg.object_task == "paper" else cfg.q_object_acc),
             JointLimits(robot.limits, cfg.joint_limit_horizon, cfg.joint_limit_horizon, cfg.w_joint_slack),
             Regularization(cfg.w_acc, cfg.w_force),
             *extra_terms,
@@ -176,6 +177,7 @@ class WholeBodyController:
         P["foot_acc_ref"][:] = r.foot_acc.T
         P["stance"][:] = contact.stance
         P["f_min"][:] = contact.min_normal_force
+        P["f_max"][:] = contact.max_normal_force
 
     def _forces_from(self, x: np.ndarray) -> None:
         L, cols = self.layout, self.layout.cols

@@ -37,7 +37,12 @@ class References:
 
 @dataclass
 class ContactState:
-    """Per foot (fl, fr, bl, br): in stance or not, and the minimum normal force (N) in stance."""
+    """Per foot (fl, fr, bl, br): in stance or not, and the normal force bounds (N) in stance.
+
+    The scheduler ramps ``max_normal_force`` down before a lift-off and up after a touchdown, so the
+    load moves between the feet without a jump in the torques.
+    """
 
     stance: np.ndarray = field(default_factory=lambda: np.ones(4, dtype=bool))
     min_normal_force: np.ndarray = field(default_factory=lambda: np.full(4, 2.0))
+    max_normal_force: np.ndarray = field(default_factory=lambda: np.full(4, np.inf))

@@ -115,6 +115,7 @@ REFERENCE_BLOCKS = {
     "foot_acc_ref": (3, 4),
     "stance": (4, 1),  # 1 in stance, 0 in swing
     "f_min": (4, 1),  # minimum normal force of each stance foot (N)
+    "f_max": (4, 1),  # maximum normal force of each stance foot (N, may be inf)
     "r_obs": ("nv", 1),  # the observer's generalized residual (zeros when off)
     "obs_swing": (3, 4),  # the observer term of (14) per swing foot
 }

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import casadi as ca
-import numpy as np
 
 from .base import QPTerm
 
@@ -47,7 +46,8 @@ class FootContacts(QPTerm):
         # minimum normal force in stance; no row for a swinging foot (its force is fixed to zero, and
         # a redundant 0 >= 0 row is degenerate for dual active-set solvers)
         f_min = ca.vertcat(*[ca.if_else(sym.stance[i] > 0.5, p["f_min"][i], -ca.inf) for i in range(sym.n_feet)])
-        qp.add_inequality(sym.F_gr[2, :].T, f_min, np.inf)
+        f_max = ca.vertcat(*[ca.if_else(sym.stance[i] > 0.5, p["f_max"][i], ca.inf) for i in range(sym.n_feet)])
+        qp.add_inequality(sym.F_gr[2, :].T, f_min, f_max)
 
     def setup(self, params) -> None:
         params["w_swing"][:] = self.w_slack

@@ -10,10 +10,10 @@ F_b = G F_c (2) from the four vertex forces.
   Lambda_b >= 0 then bounds forces that need not be the ones that act.
 - ``consistent``: the object rides on the tray, so its contact wrench is what its motion needs:
   G F_c = M_b (J_B v_dot + J_dot_B v) + C_b V + N_b is a hard equality, and the tracking moves into
-  the cost as || M_b (J_B v_dot + J_dot_B v - y) ||_Q2 (the softened (11), with feedback
+  the cost as || J_B v_dot + J_dot_B v - y ||_Q2 (the softened (11), with feedback
   y = V_dot_ref + K_d E_dot + K_p E). Then Lambda_b >= 0 bounds the forces that really act and
-  non-sliding is a hard property of the commanded tray motion. Both forms have the same cost value
-  when F_c matches the motion; they differ in what is hard and what is soft.
+  non-sliding is a hard property of the commanded tray motion. The weights act on accelerations
+  here (``q_object_acc``) and on wrenches in the paper form (``q_object``).
 
 The object's state is that of the tray-attached frame {B} (assumption A2: the object's pose on
 the tray is known and, while it does not slide, fixed); errors E_b use the world-frame PD rotated
@@ -61,7 +61,7 @@ class ObjectTask(QPTerm):
         y = ca.vertcat(ca.mtimes(R.T, acc_w) - ca.cross(w_loc, v_loc), ca.mtimes(R.T, alpha_w))
         if self.form == "consistent":
             qp.add_equality(sym.F_b - (Mdiag * sym.a_obj + bias))
-            qp.add_cost(Mdiag * (sym.a_obj - y), Q)
+            qp.add_cost(sym.a_obj - y, Q)
         else:
             a_ref = ca.vertcat(ca.mtimes(R.T, ref[:, 2]) - ca.cross(w_loc, v_loc), ca.mtimes(R.T, wref[:, 1]))
             qp.add_equality(sym.a_obj - a_ref)
