@@ -1,0 +1,130 @@
+"""Planners: the trot schedule, swing splines, object references against the wall, the CoM reference."""
+
+import numpy as np
+import pytest
+
+from planners.gait import TrotScheduler
+from planners.object_path import allowed_height, plan_object_path
+from planners.swing import swing_reference
+from robots import ParameterError, UnknownNameError, paper_course
+from robots.course import Course
+
+DT = 0.001
+
+
+def run_schedule(sched: TrotScheduler, T: float, contact_fn):
+    out = []
+    for k in range(int(T / DT)):
+        t = k * DT
+        ph = sched.update(t, contact_fn(t, sched))
+        out.append((t, ph.stance.copy(), ph.min_normal_force.copy(), ph.max_normal_force.copy()))
+    return out
+
+
+def test_trot_timing_nominal():
+    sched = TrotScheduler(start_s=0.0)
+    rows = run_schedule(sched, 2.0, lambda t, s: np.zeros(4, bool))  # no touchdown: nominal lengths
+    stance = np.array([r[1] for r in rows])
+    swinging = ~stance.all(axis=1)
+    # swing intervals: pair (fl, br) then (fr, bl), alternating
+    edges = np.flatnonzero(np.diff(swinging.astype(int)))
+    starts, ends = edges[::2] + 1, edges[1::2] + 1
+    lengths = (ends - starts[: ends.size]) * DT
+    # no touchdown seen: every swing is extended to swing + max extension
+    assert np.allclose(lengths, 0.115 + 0.06, atol=2 * DT)
+    first, second = stance[starts[0]], stance[starts[1]]
+    assert list(~first) == [True, False, False, True] and list(~second) == [False, True, True, False]
+    assert sched.late_touchdowns >= 2
+
+
+def test_trot_cycle_and_early_touchdown():
+    def contact(t, s):
+        c = np.ones(4, bool)
+        if s._swinging is not None:
+            elapsed = t - s._swing_start
+            c[list(s._swinging)] = elapsed >= 0.08  # touches down after 80 ms (nominal 115 ms)
+        return c
+
+    sched = TrotScheduler(start_s=0.0)
+    rows = run_schedule(sched, 2.12, contact)
+    stance = np.array([r[1] for r in rows])
+    swinging = ~stance.all(axis=1)
+    edges = np.flatnonzero(np.diff(swinging.astype(int)))
+    starts, ends = edges[::2] + 1, edges[1::2] + 1
+    assert np.allclose((ends - starts[: ends.size]) * DT, 0.08, atol=2 * DT)
+    assert sched.early_touchdowns == ends.size
+    # four-leg stance phases last 0.15 s
+    assert np.allclose((starts[1:] - ends[: starts.size - 1]) * DT, 0.15, atol=2 * DT)
+
+
+def test_trot_with_nominal_touchdown_has_the_paper_cycle():
+    def contact(t, s):
+        c = np.ones(4, bool)
+        if s._swinging is not None:
+            c[list(s._swinging)] = t - s._swing_start >= 0.115 - 1e-9
+        return c
+
+    sched = TrotScheduler(start_s=0.0)
+    rows = run_schedule(sched, 3.0, contact)
+    swinging = ~np.array([r[1] for r in rows]).all(axis=1)
+    starts = np.flatnonzero(np.diff(swinging.astype(int)) == 1) + 1
+    assert np.allclose(np.diff(starts[::2]) * DT, 0.53, atol=3 * DT)  # 2 x (0.15 + 0.115)
+
+
+def test_normal_force_ramps():
+    sched = TrotScheduler(start_s=0.0)
+    rows = run_schedule(sched, 0.6, lambda t, s: np.ones(4, bool) if s._swinging is None or t - s._swing_start > 0.1 else np.array([1, 1, 1, 1], bool) & ~np.isin(np.arange(4), s._swinging))
+    fmin = np.array([r[2] for r in rows])
+    fmax = np.array([r[3] for r in rows])
+    stance = np.array([r[1] for r in rows])
+    assert np.all(fmin <= fmax + 1e-12)
+    assert np.all(np.abs(np.diff(fmin, axis=0)) <= 2.0 / 0.02 * DT + 1e-9)  # 2 N over 20 ms
+    # before the first lift-off the swinging pair is unloaded to f_min
+    k = np.argmax(~stance[:, 0])
+    assert fmax[k - 1, 0] < 10.0 and fmax[k - 1, 1] == np.inf
+
+
+def test_swing_spline_is_continuous_and_reaches_its_height():
+    start, end, h, T = np.array([0.1, 0.2, 0.0]), np.array([0.1, 0.12, 0.0]), 0.05, 0.115
+    ts = np.linspace(0, T, 2001)
+    P = np.array([swing_reference(start, end, h, T, t) for t in ts])
+    pos, vel, acc = P[:, 0], P[:, 1], P[:, 2]
+    assert pos[0] == pytest.approx(start) and pos[-1] == pytest.approx(end)
+    assert np.abs(vel[0]).max() < 1e-12 and np.abs(vel[-1]).max() < 1e-9
+    assert pos[:, 2].max() == pytest.approx(h, abs=1e-6)
+    assert np.argmax(pos[:, 2]) == pytest.approx(1000, abs=2)  # apex at half the swing
+    # C1: velocity continuous (finite differences match), acceleration bounded
+    fd = np.gradient(pos, ts, axis=0)
+    assert np.max(np.abs(fd - vel)[5:-5]) < 1e-2
+    # late touchdown: it keeps descending
+    p_late, v_late, _ = swing_reference(start, end, h, T, T + 0.02)
+    assert p_late[2] < end[2] and v_late[2] < 0
+
+
+@pytest.mark.parametrize("planner", ["paper", "quintic"])
+@pytest.mark.parametrize("side", [0.06, 0.1])
+def test_object_reference_clears_the_wall_and_stays_under_g(planner, side):
+    course = paper_course()
+    traj = plan_object_path(planner, course, side, 0.15)
+    t, p, v, a = traj.sample(0.002)
+    zmax = allowed_height(course, p[:, 1], side, 0.02)
+    assert np.all(p[:, 2] <= zmax + 1e-9)  # object's top >= 2 cm under the lintel in the wall's span
+    assert np.all(a[:, 2] < 9.81)
+    assert p[0] == pytest.approx(course.object_start) and p[-1] == pytest.approx(course.object_goal, abs=1e-9)
+    assert p[:, 2].min() < 0.65 - 0.02 - side / 2 + 1e-9  # it dips
+    # velocity and acceleration are the derivatives of the position
+    assert np.max(np.abs(np.gradient(p, t, axis=0) - v)[5:-5]) < 2e-3
+
+
+def test_the_dip_follows_the_lintel():
+    lows = [plan_object_path("paper", paper_course(h), 0.08, 0.15).sample(0.01)[1][:, 2].min() for h in (0.65, 0.6)]
+    assert lows[1] < lows[0] - 0.04
+    flat = plan_object_path("paper", Course(), 0.08, 0.15).sample(0.01)[1]
+    assert np.allclose(flat[:, 2], 0.8)
+
+
+def test_bad_planner_inputs():
+    with pytest.raises(UnknownNameError, match="planner.name 'rrt'"):
+        plan_object_path("rrt", paper_course(), 0.08, 0.15)
+    with pytest.raises(ParameterError, match="planner.speed"):
+        plan_object_path("paper", paper_course(), 0.08, 0.0)

@@ -1,0 +1,86 @@
+"""A short closed-loop walk with the object, the config contract and the command line."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from benchmarks.config import ConfigError, load_config, parse_override
+from benchmarks.runlog import load_log
+from benchmarks.metrics import compute_metrics
+from benchmarks.scenario import run_episode
+
+
+def test_short_walk_holds_the_object():
+    """1.5 s of the walk scene: four swings, the robot walks toward -y with the object on the tray."""
+    cfg = load_config(None, ["scenario.name=walk", "scenario.duration=1.5", "controller.codegen=vm"])
+    s = run_episode(cfg, keep_log=True)
+    log = s["_log"]
+    assert s["qp_failures"] == 0
+    assert not s["fell"] and not s["dropped"]
+    assert s["slip_max_m"] < 0.003
+    lifted = (~log["stance"]).sum(axis=0) * log["dt"]
+    assert np.all(lifted > 0.1)  # every foot swung
+    swings = np.sum(np.diff((~log["stance"][:, 0]).astype(int)) == 1)
+    assert swings >= 2
+    assert log["object_pos"][-1, 1] < log["object_pos"][0, 1] - 0.015  # carried forward
+    assert np.max(np.linalg.norm(log["object_pos"] - log["object_pos_ref"], axis=1)) < 0.01
+    assert log["base_pos"][-1, 1] < log["base_pos"][0, 1] - 0.01
+
+
+def test_config_errors_name_key_value_and_allowed():
+    with pytest.raises(ConfigError, match="unknown key controller.solverr.*solver"):
+        load_config(None, ["controller.solverr=daqp"])
+    with pytest.raises(ConfigError, match=r"unknown section \[robot\]"):
+        load_config(None, ["robot.mass=3"])
+    with pytest.raises(ConfigError, match="object.mass = 'heavy' has the wrong type: expected float"):
+        load_config(None, ["object.mass=heavy"])
+    with pytest.raises(ValueError, match="object.friction = -0.5"):
+        load_config(None, ["object.friction=-0.5"])
+    with pytest.raises(ValueError, match="scenario.name 'moon'"):
+        load_config(None, ["scenario.name=moon"])
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config("/nonexistent.toml")
+    assert parse_override("controller.solver=casadi:qpoases") == {"controller": {"solver": "casadi:qpoases"}}
+    assert parse_override("sim.push_force=[1, 2, 3]") == {"sim": {"push_force": [1, 2, 3]}}
+
+
+def test_config_file(tmp_path):
+    p = tmp_path / "c.toml"
+    p.write_text('[object]\nmass = 0.4\n[controller]\ncone = "outer"\ncone_edges = 6\n')
+    cfg = load_config(p, ["object.side=0.06"])
+    assert (cfg.object.mass, cfg.object.side, cfg.controller.cone, cfg.controller.cone_edges) == (0.4, 0.06, "outer", 6)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[object\nmass = 1")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(bad)
+
+
+def _waiter(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "benchmarks.cli", *args], capture_output=True, text=True, **kw)
+
+
+def test_cli_solvers_prints_bare_names():
+    out = _waiter("solvers")
+    assert out.returncode == 0
+    names = out.stdout.split("\n")
+    assert names[-1] == "" and all(n and " " not in n for n in names[:-1])
+    assert {"daqp", "clarabel", "casadi:qpoases"} <= set(names)
+
+
+def test_cli_run_json_and_log(tmp_path):
+    js, lg = tmp_path / "s.json", tmp_path / "s.npz"
+    out = _waiter("run", "--set", "scenario.duration=0.5", "--set", "controller.codegen=vm", "--json", str(js), "--log", str(lg), "--quiet")
+    assert out.returncode == 0, out.stderr
+    s = json.loads(js.read_text())
+    for key in ("status", "success", "sim_time_s", "wall_time_s", "realtime_factor", "slip_max_m", "object_goal_error_m",
+                "R", "R_sim", "T", "S", "qp_failures", "peak_joint_speed", "tick_us", "solve_us", "setup_s", "config"):
+        assert key in s, key
+    assert set(s["tick_us"]) >= {"median", "p99", "max"} and set(s["solve_us"]) >= {"median", "p99"}
+    log = load_log(lg)
+    again = compute_metrics(log)  # the summary is recomputable from the log
+    assert again["R"] == pytest.approx(s["R"]) and again["slip_max_m"] == pytest.approx(s["slip_max_m"])
+    bad = _waiter("run", "--set", "controller.solver=nope")
+    assert bad.returncode == 2 and "controller.solver 'nope'" in bad.stderr and "daqp" in bad.stderr
