@@ -50,6 +50,7 @@ class PlannerConfig:
     clearance: float = 0.02
     """Clearance of the object's top (and the robot) from the wall (m)."""
     start_delay: float = 0.5
+    """Seconds of standing before the first step."""
     ramp: float = 2.0
     """Seconds to reach the cruise speed (and to stop)."""
     stance_time: float = 0.15

@@ -20,7 +20,10 @@ class WalkingPlanner(Planner):
       paper's "+*"; the heading is constant along this path); its height follows the object's dip
       down to at most ``com_drop`` below the start (a smooth saturation), the arm takes the rest.
     - Feet: the trot scheduler; a swing goes from the lift-off point to a foothold at the CoM
-      reference of mid-stance after touchdown plus the foot's nominal offset, plus a Raibert term
+      reference of mid-stance after touchdown plus the foot's nominal offset, the start stance
+      re-centred on the CoM (the arm at the -y end puts the start CoM 8 cm off the feet's centre;
+      in diagonal support the CoM must be near both diagonals, the support segments, for the ZMP
+      to stay on them, so the first steps move the feet under it), plus a Raibert term
       ``raibert_gain`` (v_com - v_ref) T_stance / 2; two cubic splines (lift, lower) of
       ``step_height``.
     """
@@ -47,7 +50,8 @@ class WalkingPlanner(Planner):
         self.z_obj0 = float(state.obj_pos[2])
         self.offset = state.com - state.obj_pos
         self.com_z0 = float(state.com[2])
-        self.nominal = state.feet - state.com  # feet relative to the CoM at the start
+        self.nominal = state.feet - state.feet.mean(axis=0)  # the start stance, centred on the CoM
+        self.nominal[:, 2] = 0.0
         self.refs.base_quat[:] = state.base_quat
         self.refs.obj_quat[:] = state.obj_quat
         self.refs.foot_pos[:] = state.feet
@@ -84,7 +88,7 @@ class WalkingPlanner(Planner):
                 c_mid, v_mid, _ = self.com_reference(t_mid)
                 for i in phase.swing_pair:
                     self._lift[i] = state.feet[i]
-                    target = c_mid + self.nominal[i]
+                    target = c_mid + self.nominal[i]  # z replaced below
                     target[:2] += self.raibert_gain * (state.com_vel[:2] - r.com_vel[:2]) * self.gait.stance_s / 2.0
                     target[2] = state.feet[i, 2]
                     self._target[i] = target

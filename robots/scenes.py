@@ -25,6 +25,9 @@ TRAY_HALF_SIDE = 0.1
 OBJECT_BODY = "object"
 OBJECT_JOINT = "object_root"
 OBJECT_START_PENETRATION = 1e-4
+TRAY_CONTACT_TIMECONST = 0.005
+"""Time constant (s) of the tray/object contact: stiffer than MuJoCo's default 0.02 s, whose soft
+contact lets a cube rock on its corners at ~8 Hz when the tray accelerates (>= 2 time steps)."""
 
 # collision bits: robot geoms have contype 2 / conaffinity 1 (no self-collision); world geoms 1 / 2;
 # the object 1 / 1 (touches the world and the robot, the tray only through the explicit pair).
@@ -133,6 +136,7 @@ def build_scene(
     pair.geomname1, pair.geomname2 = "tray", OBJECT_BODY
     pair.condim = 3
     pair.friction = [obj.friction, obj.friction, 0.005, 0.0001, 0.0001]
+    pair.solref = [TRAY_CONTACT_TIMECONST, 1.0]
     excl = spec.add_exclude()
     excl.bodyname1, excl.bodyname2 = "tray", OBJECT_BODY
     model = spec.compile()

@@ -38,8 +38,8 @@ class ControllerConfig:
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
     kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
     kd_com: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
-    kp_base: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
-    kd_base: list = field(default_factory=lambda: [50.0, 50.0, 50.0])
+    kp_base: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
+    kd_base: list = field(default_factory=lambda: [30.0, 30.0, 30.0])
     kp_object: list = field(default_factory=lambda: [250.0] * 6)
     kd_object: list = field(default_factory=lambda: [50.0] * 6)
     kp_swing: float = 250.0
