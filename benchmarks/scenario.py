@@ -58,7 +58,7 @@ class SimReader:
         self.foot_sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in ("fl", "fr", "bl", "br")]
         self.trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
         world = {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
-        self.world_geoms = np.array(sorted(world))
+        self.world_set = world
         self.wall = set(sc.wall_geoms.tolist())
         self.robot_geoms = np.array([i for i in range(m.ngeom) if m.geom_bodyid[i] not in (0, sc.object_body)])
         self._f6 = np.zeros(6)
@@ -69,18 +69,22 @@ class SimReader:
         self.smap.to_pinocchio(d.qpos, d.qvel, self.q, self.v)
 
     def contacts(self) -> tuple[np.ndarray, bool]:
-        """Simulator foot/ground contact per foot, and whether anything of the robot or the object
-        touches the wall."""
+        """Simulator foot touchdown per foot (a contact with the floor or a block whose normal is
+        within 45 degrees of vertical: bumping into a block's side is not a touchdown), and whether
+        anything of the robot or the object touches the wall."""
         d = self.scene.data
-        geoms = d.contact.geom[: d.ncon] if d.ncon else np.zeros((0, 2), dtype=int)
         feet = self.scene.foot_geoms
         touch = np.zeros(4, dtype=bool)
         wall = False
-        for g1, g2 in geoms:
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = c.geom1, c.geom2
             if g1 in self.wall or g2 in self.wall:
                 wall = True
+            if abs(c.frame[2]) < 0.7:
+                continue
             for k in range(4):
-                if (g1 == feet[k] and g2 in self.world_geoms) or (g2 == feet[k] and g1 in self.world_geoms):
+                if (g1 == feet[k] and g2 in self.world_set) or (g2 == feet[k] and g1 in self.world_set):
                     touch[k] = True
         return touch, wall
 

@@ -1,9 +1,10 @@
 """Foot scheduler: a trot with four-leg stance phases (paper IV-B, V-A).
 
 A cycle is: four-leg stance (``stance_s``, 0.15 s), swing of the diagonal pair (fl, br) for
-``swing_s`` (0.115 s), four-leg stance, swing of (fr, bl); 0.53 s a cycle. A swing ends early when
-both swinging feet touch down after at least ``min_swing_fraction`` of the swing; a late touchdown
-extends the swing (the feet keep descending) by at most ``max_extension_s``. The minimum normal force
+``swing_s`` (0.115 s), four-leg stance, swing of (fr, bl); 0.53 s a cycle. Each swinging foot goes
+back to stance as soon as it touches down after at least ``min_swing_fraction`` of the swing (early
+touchdown, e.g. on a block the controller does not know); a late one keeps descending for at most
+``max_extension_s``; the next stance phase starts when both feet of the pair are down. The minimum normal force
 of a stance foot ramps from 0 to ``f_min`` over ``ramp_s`` after touchdown and back to 0 over the
 last ``ramp_s`` before lift-off. The maximum normal force ramps (linearly) from ``f_peak`` down to
 ``f_min`` over the last ``unload_s`` before lift-off and back up over ``unload_s`` after touchdown,
@@ -61,19 +62,18 @@ class TrotScheduler:
         """Advance the schedule to time t given the simulator's foot contacts."""
         if self._swinging is not None:
             elapsed = t - self._swing_start
-            touched = bool(np.all(contact[list(self._swinging)]))
-            if (touched and elapsed >= self.min_swing_fraction * self.swing_s) or elapsed >= self.swing_s + self.max_extension_s:
-                if elapsed < self.swing_s - 1e-9:
-                    self.early_touchdowns += 1
-                elif elapsed > self.swing_s + 1e-9:
-                    self.late_touchdowns += 1
+            if elapsed >= self.min_swing_fraction * self.swing_s:
                 for i in self._swinging:
-                    self._touchdown[i] = t
+                    if self._touchdown[i] < self._swing_start and (contact[i] or elapsed >= self.swing_s + self.max_extension_s):
+                        self._touchdown[i] = t
+                        if elapsed < self.swing_s - 1e-9:
+                            self.early_touchdowns += 1
+                        elif elapsed > self.swing_s + 1e-9:
+                            self.late_touchdowns += 1
+            if all(self._touchdown[i] >= self._swing_start for i in self._swinging):
                 self._swinging = None
                 self._phase_start = t
                 self._step += 1
-            elif elapsed >= self.swing_s and touched:
-                pass
         elif t >= self.start_s and t < self.stop_s and t - self._phase_start >= self.stance_s:
             self._swinging = PAIRS[self._step % 2]
             self._swing_start = t
@@ -85,8 +85,9 @@ class TrotScheduler:
         ramping = loading < 1.0
         fmax[ramping] = self.f_min + (self.f_peak - self.f_min) * loading[ramping]
         if self._swinging is not None:
-            stance[list(self._swinging)] = False
-            fmin[list(self._swinging)] = 0.0
+            up = [i for i in self._swinging if self._touchdown[i] < self._swing_start]
+            stance[up] = False
+            fmin[up] = 0.0
         elif t >= self.start_s and t < self.stop_s:
             to_lift = self._phase_start + self.stance_s - t
             nxt = list(PAIRS[self._step % 2])

@@ -16,23 +16,33 @@ def _cubic(p0: np.ndarray, p1: np.ndarray, v0: np.ndarray, v1: np.ndarray, T: fl
 def swing_reference(start: np.ndarray, end: np.ndarray, height: float, T: float, t: float, descent_speed: float = 0.2):
     """Foot (pos, vel, acc) at time t of a swing of length T from ``start`` to ``end``.
 
-    First half: cubic from ``start`` (at rest) to the apex (midpoint + ``height``, horizontal speed
-    |end - start| / T, zero vertical speed); second half: cubic from the apex to ``end`` (at rest).
+    Height: two cubic splines, lift (from ``start`` at rest to the apex, ``height`` above the
+    higher end, zero vertical speed) and lower (from the apex to ``end`` at rest), each T / 2.
+    Horizontal: a quintic smoothstep over the whole swing (at rest at both ends), so most of the
+    forward motion happens near the apex and the foot clears the edge of a block it steps onto.
     Past T (a late touchdown) the foot keeps descending at ``descent_speed`` below ``end``.
     """
     start, end = np.asarray(start, float), np.asarray(end, float)
     h = T / 2.0
-    mid = 0.5 * (start + end)
-    apex = mid + np.array([0.0, 0.0, height + max(0.0, end[2] - start[2]) * 0.5])
-    v_apex = np.zeros(3)
-    v_apex[:2] = (end[:2] - start[:2]) / T * 1.5
     zero = np.zeros(3)
     if t <= 0.0:
         return start.copy(), zero.copy(), zero.copy()
-    if t < h:
-        return _cubic(start, apex, zero, v_apex, h, t)
     if t <= T:
-        return _cubic(apex, end, v_apex, zero, h, t - h)
+        apex_z = max(start[2], end[2]) + height
+        if t < h:
+            z, vz, az = _cubic(np.array([start[2]]), np.array([apex_z]), np.zeros(1), np.zeros(1), h, t)
+        else:
+            z, vz, az = _cubic(np.array([apex_z]), np.array([end[2]]), np.zeros(1), np.zeros(1), h, t - h)
+        x = t / T
+        d = end[:2] - start[:2]
+        pos = np.empty(3)
+        vel = np.empty(3)
+        acc = np.empty(3)
+        pos[:2] = start[:2] + d * (10 * x**3 - 15 * x**4 + 6 * x**5)
+        vel[:2] = d * (30 * x**2 - 60 * x**3 + 30 * x**4) / T
+        acc[:2] = d * (60 * x - 180 * x**2 + 120 * x**3) / T**2
+        pos[2], vel[2], acc[2] = z[0], vz[0], az[0]
+        return pos, vel, acc
     p = end.copy()
     p[2] -= descent_speed * (t - T)
     return p, np.array([0.0, 0.0, -descent_speed]), zero.copy()

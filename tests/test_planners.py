@@ -52,7 +52,7 @@ def test_trot_cycle_and_early_touchdown():
     edges = np.flatnonzero(np.diff(swinging.astype(int)))
     starts, ends = edges[::2] + 1, edges[1::2] + 1
     assert np.allclose((ends - starts[: ends.size]) * DT, 0.08, atol=2 * DT)
-    assert sched.early_touchdowns == ends.size
+    assert sched.early_touchdowns == 2 * ends.size  # counted per foot
     # four-leg stance phases last 0.15 s
     assert np.allclose((starts[1:] - ends[: starts.size - 1]) * DT, 0.15, atol=2 * DT)
 
@@ -128,3 +128,22 @@ def test_bad_planner_inputs():
         plan_object_path("rrt", paper_course(), 0.08, 0.15)
     with pytest.raises(ParameterError, match="planner.speed"):
         plan_object_path("paper", paper_course(), 0.08, 0.0)
+
+
+def test_one_foot_of_the_pair_lands_early():
+    """A foot that touches down early (a block) goes back to stance while its partner still swings."""
+    def contact(t, s):
+        c = np.ones(4, bool)
+        if s._swinging is not None:
+            e = t - s._swing_start
+            c[s._swinging[0]] = e >= 0.08
+            c[s._swinging[1]] = e >= 0.115
+        return c
+
+    sched = TrotScheduler(start_s=0.0)
+    rows = run_schedule(sched, 0.4, contact)
+    stance = np.array([r[1] for r in rows])
+    k0 = np.argmax(~stance[:, 0])  # fl lifts at the first swing
+    assert not stance[k0 + 70, 0] and not stance[k0 + 70, 3]
+    assert stance[k0 + 90, 0] and not stance[k0 + 90, 3]  # fl down at 80 ms, br still up
+    assert stance[k0 + 120].all()
