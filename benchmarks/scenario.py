@@ -225,6 +225,7 @@ def run_episode(
         "solve_us": _stats(arrays["solve_us"], ("median", "p99", "max")),
         "stage_us": {s: _stats(arrays[f"{s}_us"], ("median", "p99", "max")) for s in ("terms", "build", "solve", "output")},
         "deadline_misses": int(np.sum(arrays["tick_us"] > dt * 1e6)),
+        "fallback_solves": ctrl.fallbacks,
         "setup_s": setup_s,
         "compile_s": ctrl.compiled.compile_time_s,
         "codegen": ctrl.compiled.mode,

@@ -32,8 +32,12 @@ class ControllerConfig:
     observer: bool = True
     observer_gain: float = 50.0
     codegen: str = "auto"
-    on_failure: str = "hold"
-    fallback_solver: str = "clarabel"
+    on_failure: str = "fallback"
+    """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
+    ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior
+    point solvers solve), then hold."""
+    fallback_solver: str = "proxqp,clarabel"
+    """Comma-separated solver names tried in order when the main solve fails."""
     residual_tol: float = 1e-6
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
     kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])

@@ -18,7 +18,7 @@ from .params import Params
 from .qp_builder import QPBuilder, VariableLayout
 from .references import ContactState, References
 from .robot_terms import RobotTerms
-from .solvers import QPData, Solution, make_solver
+from .solvers import SOC_SOLVERS, QPData, Solution, make_solver
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
@@ -71,7 +71,8 @@ class WholeBodyController:
         self.dt = 1.0 / cfg.rate_hz
         exact = cfg.cone == "exact"
         self.solver = make_solver(cfg.solver, soc=exact)
-        self.fallback = make_solver(cfg.fallback_solver, soc=exact) if cfg.on_failure == "fallback" else None
+        names = [n.strip() for n in cfg.fallback_solver.split(",") if n.strip()] if cfg.on_failure == "fallback" else []
+        self.fallback = [make_solver(n, soc=exact) for n in names if not (exact and n not in SOC_SOLVERS)]
         self.terms = RobotTerms(robot, self.obj.side)
         cols = columns_per_contact(cfg.cone, cfg.cone_edges)
         self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=cols, nj=robot.nj)
@@ -114,6 +115,7 @@ class WholeBodyController:
         self._tray = np.zeros((4, 3))
         self._ground = np.zeros((4, 3))
         self.failures = 0
+        self.fallbacks = 0
         self.setup_time_s = time.perf_counter() - t0
 
     # ---------------------------------------------------------------------------------------------
@@ -139,9 +141,13 @@ class WholeBodyController:
         sol = self.solver.solve(self.qp, self._x)
         tol = self.config.residual_tol * self.qp.scale()
         ok = sol.success and sol.primal_residual <= tol
-        if not ok and self.fallback is not None:
-            sol = self.fallback.solve(self.qp, None)
-            ok = sol.success and sol.primal_residual <= tol
+        if not ok and self.fallback:
+            self.fallbacks += 1
+            for backup in self.fallback:
+                sol = backup.solve(self.qp, None)
+                ok = sol.success and sol.primal_residual <= tol
+                if ok:
+                    break
         t3 = time.perf_counter()
         if ok:
             x = sol.x
