@@ -27,8 +27,8 @@ class ConfigError(WaiterError):
 
 @dataclass
 class ScenarioConfig:
-    name: str = "stand"
-    """stand | walk | course"""
+    name: str = "course"
+    """course (the paper's, the default) | walk (flat, no obstacles) | stand"""
     duration: float = 0.0
     """Simulated seconds; 0 means the scenario's own length (stand: 5 s)."""
     seed: int = 0

@@ -10,7 +10,8 @@ import numpy as np
 
 
 class VideoRecorder:
-    """Renders a camera that follows the trunk at ``fps`` frames per simulated second."""
+    """Renders a camera that follows the trunk at ``fps`` frames per simulated second, and keeps as
+    a poster (``<video>.png``) the frame where the tray is lowest (passing under the lintel)."""
 
     def __init__(self, model: mujoco.MjModel, path: str | Path, fps: int = 30, width: int = 960, height: int = 544) -> None:
         os.environ.setdefault("MUJOCO_GL", "egl")
@@ -27,6 +28,9 @@ class VideoRecorder:
         self.next_t = 0.0
         self.writer = imageio.get_writer(str(self.path), fps=fps, codec="libx264", quality=7, macro_block_size=8)
         self.last_frame: np.ndarray | None = None
+        self.poster: np.ndarray | None = None
+        self._poster_z = np.inf
+        self._tray = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
 
     def maybe_capture(self, t: float, data: mujoco.MjData) -> None:
         if t + 1e-9 < self.next_t:
@@ -35,7 +39,15 @@ class VideoRecorder:
         self.renderer.update_scene(data, self.camera)
         self.last_frame = self.renderer.render()
         self.writer.append_data(self.last_frame)
+        z = float(data.site_xpos[self._tray][2])
+        if z < self._poster_z - 1e-4:
+            self._poster_z = z
+            self.poster = self.last_frame.copy()
 
     def close(self) -> None:
         self.writer.close()
         self.renderer.close()
+        if self.poster is not None:
+            import imageio.v2 as imageio
+
+            imageio.imwrite(str(self.path.with_suffix(".png")), self.poster)

@@ -72,7 +72,7 @@ def test_cli_solvers_prints_bare_names():
 
 def test_cli_run_json_and_log(tmp_path):
     js, lg = tmp_path / "s.json", tmp_path / "s.npz"
-    out = _waiter("run", "--set", "scenario.duration=0.5", "--set", "controller.codegen=vm", "--json", str(js), "--log", str(lg), "--quiet")
+    out = _waiter("run", "--set", "scenario.name=stand", "--set", "scenario.duration=0.5", "--set", "controller.codegen=vm", "--json", str(js), "--log", str(lg), "--quiet")
     assert out.returncode == 0, out.stderr
     s = json.loads(js.read_text())
     for key in ("status", "success", "sim_time_s", "wall_time_s", "realtime_factor", "slip_max_m", "object_goal_error_m",
@@ -82,5 +82,5 @@ def test_cli_run_json_and_log(tmp_path):
     log = load_log(lg)
     again = compute_metrics(log)  # the summary is recomputable from the log
     assert again["R"] == pytest.approx(s["R"]) and again["slip_max_m"] == pytest.approx(s["slip_max_m"])
-    bad = _waiter("run", "--set", "controller.solver=nope")
+    bad = _waiter("run", "--set", "scenario.name=stand", "--set", "controller.solver=nope")
     assert bad.returncode == 2 and "controller.solver 'nope'" in bad.stderr and "daqp" in bad.stderr

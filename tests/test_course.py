@@ -1,0 +1,58 @@
+"""The main job: the paper's course with the object, on the defaults (and with the quintic planner)."""
+
+import numpy as np
+import pytest
+
+from benchmarks.config import load_config
+from benchmarks.scenario import run_episode
+from robots import paper_course
+
+
+def blocks_stepped_on(log) -> dict[str, int]:
+    """Per block, how many feet stood on it (stance contact inside its footprint, on its top)."""
+    feet, contact = log["feet_pos"], log["foot_contact"]
+    out = {}
+    for b in paper_course().blocks:
+        cx, cy = b.center
+        if b.shape == "disc":
+            inside = np.hypot(feet[..., 0] - cx, feet[..., 1] - cy) < b.size[0]
+        else:
+            inside = (np.abs(feet[..., 0] - cx) < b.size[0] / 2) & (np.abs(feet[..., 1] - cy) < b.size[1] / 2)
+        on = inside & contact & (feet[..., 2] > b.height - 0.01)
+        out[b.name] = int(on.any(axis=0).sum())
+    return out
+
+
+@pytest.fixture(scope="module")
+def default_course():
+    return run_episode(load_config(None, ["controller.codegen=vm"]), keep_log=True)
+
+
+def test_default_course_succeeds(default_course):
+    s = default_course
+    assert s["config"]["scenario"]["name"] == "course"
+    assert s["success"], s["status"]
+    assert s["slip_max_m"] < 0.005
+    assert s["object_goal_error_m"] < 0.05
+    assert not s["wall_contact"] and not s["fell"] and not s["dropped"]
+
+
+def test_every_block_is_stepped_on(default_course):
+    stepped = blocks_stepped_on(default_course["_log"])
+    assert all(n >= 1 for n in stepped.values()), stepped
+
+
+def test_the_object_passes_under_the_lintel(default_course):
+    log = default_course["_log"]
+    wall = paper_course().wall
+    lo, hi = wall.y_range
+    side = default_course["config"]["object"]["side"]
+    inside = (log["object_pos"][:, 1] > lo - side / 2) & (log["object_pos"][:, 1] < hi + side / 2)
+    assert inside.any()
+    top = log["object_pos"][inside, 2] + side / 2
+    assert top.max() < wall.gap_height - 0.01
+
+
+def test_quintic_planner_completes_the_course():
+    s = run_episode(load_config(None, ["controller.codegen=vm", "planner.name=quintic"]))
+    assert s["success"], s["status"]
