@@ -30,6 +30,8 @@ def plot_episode(log: dict, out_dir: str | Path) -> list[Path]:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
+    cx = float(np.mean(r[:, 0]))
+    ax.set_xlim(cx - 0.25, cx + 0.25)  # metric scale across the path, not millimetre noise
     ax.legend()
     ax.set_title("Object path in {W}")
     for k, name in enumerate("xyz"):

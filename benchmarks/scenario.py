@@ -20,7 +20,7 @@ from planners.object_path import plan_object_path
 from planners.walking import WalkingPlanner
 from robots import Robot, build_scene
 from robots.scenes import Scene
-from wbc.controller import WholeBodyController
+from wbc.controller import STAGES, WholeBodyController
 
 from .config import Config
 from .metrics import compute_metrics
@@ -60,7 +60,6 @@ class SimReader:
         world = {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
         self.world_set = world
         self.wall = set(sc.wall_geoms.tolist())
-        self.robot_geoms = np.array([i for i in range(m.ngeom) if m.geom_bodyid[i] not in (0, sc.object_body)])
         self._f6 = np.zeros(6)
         self.quat = np.zeros(4)
 
@@ -223,7 +222,7 @@ def run_episode(
         **{k: v for k, v in metrics.items() if k not in ("status", "success")},
         "tick_us": _stats(arrays["tick_us"], ("median", "p99", "max")),
         "solve_us": _stats(arrays["solve_us"], ("median", "p99", "max")),
-        "stage_us": {s: _stats(arrays[f"{s}_us"], ("median", "p99", "max")) for s in ("terms", "build", "solve", "output")},
+        "stage_us": {s: _stats(arrays[f"{s}_us"], ("median", "p99", "max")) for s in STAGES},
         "deadline_misses": int(np.sum(arrays["tick_us"] > dt * 1e6)),
         "fallback_solves": ctrl.fallbacks,
         "setup_s": setup_s,
@@ -253,7 +252,6 @@ def _stats(x: np.ndarray, which) -> dict:
 
 def _planner_state(t, reader: SimReader, terms, scene: Scene, foot_contact=None) -> PlannerState:
     d = scene.data
-    oq = scene.object_qpos
     return PlannerState(
         t=t,
         com=terms.com.copy(),
@@ -264,7 +262,7 @@ def _planner_state(t, reader: SimReader, terms, scene: Scene, foot_contact=None)
         obj_quat=_quat(terms.R_obj),
         feet=terms.p_feet.T.copy(),
         foot_contact=np.ones(4, dtype=bool) if foot_contact is None else foot_contact,
-    ) if oq is not None else None
+    )
 
 
 def _quat(R: np.ndarray) -> np.ndarray:
@@ -307,7 +305,7 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     L["wall_contact"][i] = wall
     if ctrl.observer is not None:
         L["observer_base_force"][i] = ctrl.observer.base_force_world(ctrl.terms.R_base)
-    for s in ("terms", "build", "solve", "output"):
+    for s in STAGES:
         L[f"{s}_us"][i] = out.timings[s] * 1e6
     L["qp_status"][i] = 0 if out.success else 1
 

@@ -40,7 +40,7 @@ def measure(solver: str, scene: str, seconds: float, codegen: str = "jit") -> di
     C.WholeBodyController.step = step
     try:
         cfg = load_config(None, [f"scenario.name={scene}", f"scenario.duration={seconds}", f"controller.solver={solver}",
-                                 f"controller.codegen={codegen}"] + (["controller.cone=exact"] if solver == "clarabel-exact" else []))
+                                 f"controller.codegen={codegen}", "controller.on_failure=hold"])
         s = run_episode(cfg, keep_log=True)
     finally:
         C.WholeBodyController.step = original
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(prog="python -m benchmarks.tick_latency", description=__doc__.split("\n\n")[0])
     ap.add_argument("--solvers", default="", help="comma-separated solver names (default: every usable one)")
-    ap.add_argument("--scenes", default="stand", help="comma-separated scenes (stand, walk)")
+    ap.add_argument("--scenes", default="stand,walk", help="comma-separated scenes (stand, walk)")
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per solver and scene")
     ap.add_argument("--codegen", default="jit", help="jit | vm")
     ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")

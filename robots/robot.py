@@ -133,7 +133,3 @@ class Robot:
             qvel_idx.append(mj_model.jnt_dofadr[jid])
             ctrl_idx.append(mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_ACTUATOR, jn))
         return StateMap(np.array(qpos_idx), np.array(qvel_idx), np.array(ctrl_idx))
-
-    def neutral_joints(self) -> np.ndarray:
-        """A zero joint vector (n,) in Pinocchio's order."""
-        return np.zeros(self.nj)

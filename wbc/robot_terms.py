@@ -103,7 +103,3 @@ class RobotTerms:
         self.omega_base[:] = self.R_base @ v[3:6]
         self.q_j[:] = q[7:]
         self.v_j[:] = v[6:]
-
-    def tray_points_world(self) -> np.ndarray:
-        """World positions (4 x 3) of the tray contact points (the cube's bottom vertices)."""
-        return self.p_obj + self.vertices_B @ self.R_obj.T

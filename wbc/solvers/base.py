@@ -7,10 +7,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-INF = 1e20
-"""Finite stand-in for an infinite bound, for back ends that need finite numbers."""
-
-
 @dataclass
 class QPData:
     """min 1/2 z'Hz + g'z  s.t. A_eq z = b_eq, l_in <= A_in z <= u_in, lbz <= z <= ubz,
@@ -90,7 +86,3 @@ class SolverAdapter(ABC):
     @abstractmethod
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution: ...
 
-
-def finite(a: np.ndarray) -> np.ndarray:
-    """Copy of ``a`` with +-inf replaced by +-INF."""
-    return np.clip(a, -INF, INF)
