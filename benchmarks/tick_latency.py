@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
             ratio = np.median(r["tick"]) / np.median(r["raw"]) if r["raw"].size else float("nan")
             row = (f"| {scene} | {solver} | " + " | ".join(_fmt(r[s]) for s in STAGES)
                    + f" | {_fmt(r['raw'])} | {ratio:.2f} | {r['realtime_factor']:.2f} |")
-            if r["status"] != "success":
+            if r["status"] not in ("success", "timeout"):  # a short walk ends before the goal
                 row += f" ({r['status']})"
             lines.append(row)
             print(row, flush=True)
