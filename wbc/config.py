@@ -30,7 +30,9 @@ class ControllerConfig:
     ground_friction: float = 0.3
     rate_hz: float = 1000.0
     observer: bool = True
-    observer_gain: float = 50.0
+    observer_gain: float = 20.0
+    """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
+    contact's rattle back into the CoM task and sustain a rocking of small cubes on the tray."""
     codegen: str = "auto"
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
