@@ -103,12 +103,12 @@ class WholeBodyController:
         self.terms.bind(self.params)
         self._per_tick_terms = [t for t in self.tasks if type(t).update is not QPTerm.update]
         self._refs = {name: self.params[name] for name in REFERENCE_BLOCKS}
+        # the QP data are views of the compiled function's output buffers: evaluating it updates them
         out = {n: self.compiled.output(n) for n in self.compiled.names_out}
-        self.qp = QPData(*(out[k] for k in ("H", "g", "A_eq", "b_eq", "A_in", "l_in", "u_in", "lbz", "ubz", "A_soc", "b_soc")))
-        self.qp.b_soc = out["b_soc"].reshape(-1)
-        for k in ("g", "b_eq", "l_in", "u_in", "lbz", "ubz"):
-            setattr(self.qp, k, out[k].reshape(-1))
-        self.A_tau, self.c_tau = out["A_tau"], out["c_tau"].reshape(-1)
+        mat = {"H", "A_eq", "A_in", "A_soc", "A_tau"}
+        out = {k: (v if k in mat else v.reshape(-1)) for k, v in out.items()}
+        self.qp = QPData(**{f: out[f] for f in QPData.__dataclass_fields__})
+        self.A_tau, self.c_tau = out["A_tau"], out["c_tau"]
         self.observer = MomentumObserver(robot.model, cfg.observer_gain, self.dt) if cfg.observer else None
         self._x = None
         self.tau = np.zeros(robot.nj)
