@@ -107,16 +107,13 @@ class TimeLaw:
 class ObjectTrajectory:
     """p(t) = start + s(t) u (horizontal) with z = z(y): position, velocity, acceleration in {W}."""
 
-    name = "object"
-
-    def __init__(self, spec: PathSpec, y_knots: np.ndarray, z_of_y) -> None:
+    def __init__(self, spec: PathSpec, z_of_y) -> None:
         self.spec = spec
         self.start, self.goal = np.asarray(spec.start, float), np.asarray(spec.goal, float)
         d = self.goal[:2] - self.start[:2]
         self.length = float(np.linalg.norm(d))
         self.u = d / self.length
         self.law = TimeLaw(self.length, spec.speed, spec.ramp_s, spec.start_delay_s)
-        self.y_knots = y_knots
         self.z_of_y = z_of_y  # callable (s, nu) -> derivative nu of z w.r.t. arc length s
 
     @property
@@ -160,9 +157,9 @@ def plan_object_path(name: str, course: Course, side: float, speed: float, clear
     if name == "paper":
         z = relax_band(s, z_nom, zmax)
         spline = CubicSpline(s, z, bc_type="clamped")
-        traj = ObjectTrajectory(spec, s, lambda ss, nu: float(spline(np.clip(ss, 0, length), nu)))
+        traj = ObjectTrajectory(spec, lambda ss, nu: float(spline(np.clip(ss, 0, length), nu)))
     else:
-        traj = ObjectTrajectory(spec, s, _quintic_profile(s, z_nom, zmax))
+        traj = ObjectTrajectory(spec, _quintic_profile(s, z_nom, zmax))
     return traj
 
 

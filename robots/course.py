@@ -7,7 +7,7 @@ The controller does not know the blocks; planners may read the wall (artificial 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 OBJECT_START = (0.0, -0.7, 0.8)
 """p_i, the object's start position in {W} (m)."""
@@ -57,7 +57,6 @@ class Course:
     ground_friction: float = 1.0
     object_start: tuple[float, float, float] = OBJECT_START
     object_goal: tuple[float, float, float] = OBJECT_GOAL
-    extras: dict = field(default_factory=dict)
 
 
 PAPER_BLOCKS = (
