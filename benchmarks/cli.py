@@ -48,6 +48,38 @@ def cmd_run(args) -> int:
     return 0 if summary["success"] else 1
 
 
+def cmd_campaign(args) -> int:
+    from .campaign import load_campaign
+    from .executors import run_campaign
+
+    camp = load_campaign(args.config, args.set or [])
+    out = args.out or f"runs/{camp.name}"
+    store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
+                         export_qps=args.export_qps, progress=not args.quiet)
+    rows = store.rows(camp.runs())
+    ok = sum(bool(r.get("success")) for r in rows)
+    print(f"campaign {camp.name}: {len(rows)} runs in {store.dir / 'runs.csv'}, {ok} successful, {len(rows) - ok} failed")
+    for r in rows:
+        if not r.get("success"):
+            print(f"  run {r['run_index']} ({r['run_id']}): {r['status']} {r.get('error') or ''}".rstrip())
+    return 0
+
+
+def cmd_analyze(args) -> int:
+    from .analysis import analyze
+
+    print(analyze(args.dir))
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .campaign_plots import plot_campaign
+
+    for p in plot_campaign(args.dir):
+        print(p)
+    return 0
+
+
 def _print_summary(s: dict) -> None:
     c = s["config"]
     print(f"scenario {c['scenario']['name']}  solver {c['controller']['solver']}  cone {c['controller']['cone']}"
@@ -74,6 +106,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--view", action="store_true", help="open the MuJoCo viewer")
     r.add_argument("--quiet", action="store_true", help="no progress line")
     r.set_defaults(func=cmd_run)
+    c = sub.add_parser("campaign", help="run a campaign (a grid of runs) into DIR/runs.csv; resumable")
+    c.add_argument("config", help="campaign TOML file, or a shipped campaign: paper, solvers, cones, planners, quick")
+    c.add_argument("--jobs", type=int, default=None, help="parallel runs (default: the number of cores)")
+    c.add_argument("--executor", default="local", help="local (processes, default) | ray")
+    c.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
+    c.add_argument("--out", default=None, help="campaign directory (default: runs/<campaign name>)")
+    c.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a key in every run (repeatable)")
+    c.add_argument("--export-qps", type=int, default=0, metavar="N", help="save N QPs per run (qpsolvers .npz) under DIR/qps/")
+    c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.set_defaults(func=cmd_campaign)
+    a = sub.add_parser("analyze", help="ANOVA, normality and pairwise tests of a campaign (Markdown + CSV)")
+    a.add_argument("dir", help="campaign directory (holds runs.csv)")
+    a.set_defaults(func=cmd_analyze)
+    p = sub.add_parser("plot", help="the campaign's figures (PNG + SVG) in DIR/plots/")
+    p.add_argument("dir", help="campaign directory (holds runs.csv)")
+    p.set_defaults(func=cmd_plot)
     return ap
 
 

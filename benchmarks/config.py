@@ -1,7 +1,7 @@
 """The run configuration: TOML sections with a default for every key, and ``--set`` overrides.
 
 Sections: ``[scenario]``, ``[object]``, ``[controller]`` (:class:`wbc.config.ControllerConfig`),
-``[planner]``, ``[sim]``. Unknown sections or keys and values of the wrong type raise
+``[planner]``, ``[sim]``, ``[perturb]`` (:class:`benchmarks.perturb.PerturbConfig`). Unknown sections or keys and values of the wrong type raise
 :class:`ConfigError` naming the key, the value and what is allowed.
 """
 
@@ -20,6 +20,8 @@ from robots.errors import ParameterError, UnknownNameError, WaiterError, require
 from robots.scenes import SCENES, ObjectSpec
 from wbc.config import ControllerConfig
 
+from .perturb import PerturbConfig
+
 
 class ConfigError(WaiterError):
     """A configuration file, key or value is invalid."""
@@ -32,6 +34,9 @@ class ScenarioConfig:
     duration: float = 0.0
     """Simulated seconds; 0 means the scenario's own length (stand: 5 s)."""
     seed: int = 0
+    """Seed of the perturbations (``[perturb]``); campaign repetitions use seed0, seed0 + 1, ..."""
+    walk_length: float = 0.0
+    """walk: the object's travel along -y (m); 0 means the course's start-to-goal distance."""
 
 
 @dataclass
@@ -78,6 +83,7 @@ class Config:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     sim: SimConfig = field(default_factory=SimConfig)
+    perturb: PerturbConfig = field(default_factory=PerturbConfig)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         return dataclasses.asdict(self)
@@ -94,6 +100,8 @@ class Config:
             raise UnknownNameError("scenario.name", self.scenario.name, SCENES)
         if self.scenario.duration < 0:
             raise ParameterError("scenario.duration", self.scenario.duration, "seconds >= 0 (0: the scenario's default)")
+        if self.scenario.walk_length < 0:
+            raise ParameterError("scenario.walk_length", self.scenario.walk_length, "metres >= 0 (0: the course's length)")
         self.object_spec()
         self.controller.validate()
         require_positive("sim.timestep", self.sim.timestep)
@@ -109,6 +117,12 @@ class Config:
             require_positive(f"planner.{key}", getattr(self.planner, key))
         if len(self.sim.push_force) != 3:
             raise ParameterError("sim.push_force", self.sim.push_force, "a list of 3 numbers (N)")
+        self.perturb.validate()
+        from wbc.solvers.registry import require_solver
+
+        require_solver(self.controller.solver, soc=self.controller.cone == "exact")
+        for name in filter(None, (n.strip() for n in self.controller.fallback_solver.split(","))):
+            require_solver(name, key="controller.fallback_solver")
         return self
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 MAX_TRAY_CONTACTS = 8
+FLOAT64_KEYS = ("t", "object_goal")
 
 
 class RunLog:
@@ -60,10 +61,15 @@ class RunLog:
 
 
 def save_log(log: dict, path: str | Path) -> Path:
-    """Write a log dict as a compressed ``.npz``."""
+    """Write a log dict as a compressed ``.npz``; per-tick float arrays are stored as float32 (7
+    significant digits: 0.1 um on positions, far below every metric's resolution), ``t`` as float64."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **{k: np.asarray(v) for k, v in log.items()})
+    out = {}
+    for k, v in log.items():
+        a = np.asarray(v)
+        out[k] = a.astype(np.float32) if a.dtype == np.float64 and a.ndim >= 1 and k not in FLOAT64_KEYS else a
+    np.savez_compressed(path, **out)
     return path
 
 

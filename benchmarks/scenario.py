@@ -6,10 +6,12 @@ references, run the controller, write the torques (this span is ``tick_us``), st
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -24,19 +26,27 @@ from wbc.controller import STAGES, WholeBodyController
 
 from .config import Config
 from .metrics import compute_metrics
+from .perturb import Perturbations
 from .runlog import MAX_TRAY_CONTACTS, RunLog, save_log
 
 DEFAULT_DURATION = {"stand": 5.0}
 SETTLE_S = 2.0
+FAILING_TICKS_STOP = 100
+"""An episode stops after this many consecutive failed QPs (0.1 s at 1 kHz): the run has failed
+(its status is the first failure) and an infeasible QP every tick only burns the fallbacks' time."""
 
 
-def make_planner(cfg: Config, scene: Scene) -> Planner:
+def make_planner(cfg: Config, scene: Scene, object_start: np.ndarray | None = None) -> Planner:
     """The planner of the scenario: ``stand`` holds the start; ``walk`` and ``course`` carry the
-    object along the trajectory of ``planner.name`` with the trot of ``[planner]``."""
+    object along the trajectory of ``planner.name`` with the trot of ``[planner]``, from
+    ``object_start`` (the object's measured start, default the course's) to the course's goal."""
     if cfg.scenario.name == "stand":
         return StandPlanner(cfg.controller.min_normal_force)
     pc = cfg.planner
-    traj = plan_object_path(pc.name, scene.course, scene.obj.side, pc.speed, clearance=pc.clearance,
+    course = scene.course
+    if object_start is not None:
+        course = dataclasses.replace(course, object_start=tuple(float(x) for x in object_start))
+    traj = plan_object_path(pc.name, course, scene.obj.side, pc.speed, clearance=pc.clearance,
                             start_delay_s=pc.start_delay, ramp_s=pc.ramp)
     gait = TrotScheduler(pc.stance_time, pc.swing_time, cfg.controller.min_normal_force, cfg.controller.normal_force_ramp_s,
                          start_s=pc.start_delay)
@@ -124,8 +134,12 @@ def run_episode(
     video: str | None = None,
     view: bool = False,
     extra_terms: list | tuple = (),
+    export_qps: tuple[int, str] | None = None,
 ) -> dict:
     """Run one episode of ``cfg`` and return its summary (the JSON contract of the design).
+
+    ``export_qps = (N, DIR)`` saves the QPs of N ticks spread evenly over the run as qpsolvers
+    ``Problem`` files ``DIR/tick<k>.npz`` (see ``benchmarks/whole_body_qps.py``).
 
     ``video`` renders an MP4 offscreen; ``view`` opens MuJoCo's passive viewer. Both run outside
     the timed controller tick but inside the simulation loop's wall time. ``extra_terms`` are user
@@ -134,11 +148,17 @@ def run_episode(
     t_setup = time.perf_counter()
     robot = Robot()
     obj = cfg.object_spec()
-    scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction, timestep=cfg.sim.timestep, robot=robot)
+    scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction, timestep=cfg.sim.timestep, robot=robot,
+                        walk_length=cfg.scenario.walk_length)
     ctrl = WholeBodyController(robot, cfg.controller, obj, extra_terms)
-    planner = make_planner(cfg, scene)
     m, d = scene.model, scene.data
     reader = SimReader(scene)
+    perturb = Perturbations(cfg.perturb, cfg.scenario.seed)
+    perturb.apply_start(scene, reader.smap.qpos_index)
+    reader.read()
+    ctrl.terms.update(reader.q, reader.v)
+    planner = make_planner(cfg, scene, ctrl.terms.p_obj)
+    perturb.schedule_push(planner.duration or DEFAULT_DURATION.get(cfg.scenario.name, 5.0))
     substeps = int(round(1.0 / (cfg.sim.timestep * cfg.controller.rate_hz)))
     dt = substeps * cfg.sim.timestep
     duration = cfg.scenario.duration or (planner.duration + SETTLE_S if planner.duration else DEFAULT_DURATION.get(cfg.scenario.name, 5.0))
@@ -164,25 +184,32 @@ def run_episode(
         viewer = mj_viewer.launch_passive(m, d)
     setup_s = time.perf_counter() - t_setup
 
+    export_ticks = _export_ticks(export_qps, n_ticks)
     wall_t0 = time.perf_counter()
     last_print = wall_t0
     stop_reason = ""
+    failing = 0
     for k in range(n_ticks):
         t = k * dt
+        mujoco.mj_step1(m, d)  # kinematics and contacts of the current state (the log is consistent)
         tick0 = time.perf_counter()
         reader.read()
+        perturb.measure(reader.q, reader.v)
         foot_contact, wall = reader.contacts()
         state = _planner_state(t, reader, terms, scene, foot_contact)
         refs, contact = planner.update(state)
         out = ctrl.step(reader.q, reader.v, refs, contact)
-        d.ctrl[reader.smap.ctrl_index] = out.tau
+        d.ctrl[reader.smap.ctrl_index] = perturb.actuate(out.tau)
         tick1 = time.perf_counter()
-        d.xfrc_applied[reader.trunk, :3] = push if cfg.sim.push_start <= t < push_end else 0.0
+        d.xfrc_applied[reader.trunk, :3] = (push if cfg.sim.push_start <= t < push_end else 0.0) + perturb.push(t)
         i = log.row()
         _log_row(L, i, t, scene, reader, ctrl, refs, contact, out, foot_contact, wall)
         L["tick_us"][i] = (tick1 - tick0) * 1e6
         log.commit()
-        for _ in range(substeps):
+        if k in export_ticks:
+            _export_qp(ctrl.qp, export_qps[1], k)
+        mujoco.mj_step2(m, d)
+        for _ in range(substeps - 1):
             mujoco.mj_step(m, d)
         L["object_acc"][i, :3] = d.qacc[scene.object_qvel : scene.object_qvel + 3]
         R_obj = d.xmat[scene.object_body].reshape(3, 3)
@@ -196,7 +223,8 @@ def run_episode(
         if progress and time.perf_counter() - last_print > 1.0:
             last_print = time.perf_counter()
             print(f"\r  t = {t:6.2f} / {duration:.2f} s   realtime x{t / max(last_print - wall_t0, 1e-9):.2f}   QP failures {ctrl.failures}", end="", file=sys.stderr, flush=True)
-        if _terminal(L, i, scene):
+        failing = failing + 1 if L["qp_status"][i] else 0
+        if _terminal(L, i, scene) or failing >= FAILING_TICKS_STOP:
             stop_reason = "terminal"
             break
     wall_s = time.perf_counter() - wall_t0
@@ -221,6 +249,7 @@ def run_episode(
         "realtime_factor": sim_time / wall_s if wall_s > 0 else float("inf"),
         **{k: v for k, v in metrics.items() if k not in ("status", "success")},
         "tick_us": _stats(arrays["tick_us"], ("median", "p99", "max")),
+        "latency_hist": latency_histograms(arrays),
         "solve_us": _stats(arrays["solve_us"], ("median", "p99", "max")),
         "stage_us": {s: _stats(arrays[f"{s}_us"], ("median", "p99", "max")) for s in STAGES},
         "deadline_misses": int(np.sum(arrays["tick_us"] > dt * 1e6)),
@@ -229,6 +258,7 @@ def run_episode(
         "compile_s": ctrl.compiled.compile_time_s,
         "codegen": ctrl.compiled.mode,
         "stopped_early": bool(stop_reason),
+        "perturbations": perturb.describe(),
         "config": cfg.to_dict(),
     }
     if log_path:
@@ -236,6 +266,34 @@ def run_episode(
     if keep_log:
         summary["_log"] = arrays
     return summary
+
+
+LATENCY_BINS_US = np.geomspace(10.0, 1e5, 81)
+"""Bin edges (us) of the per-run latency histograms: 20 bins per decade from 10 us to 100 ms."""
+
+
+def latency_histograms(arrays: dict) -> dict:
+    """Counts of the tick and per-stage latencies in :data:`LATENCY_BINS_US` (campaign plots merge them)."""
+    out = {"edges_us": LATENCY_BINS_US.tolist()}
+    for name in ("tick", *STAGES):
+        x = np.clip(arrays[f"{name}_us"], LATENCY_BINS_US[0], LATENCY_BINS_US[-1])
+        out[name] = np.histogram(x, LATENCY_BINS_US)[0].tolist()
+    return out
+
+
+def _export_ticks(export_qps: tuple[int, str] | None, n_ticks: int) -> set[int]:
+    if not export_qps or export_qps[0] <= 0:
+        return set()
+    Path(export_qps[1]).mkdir(parents=True, exist_ok=True)
+    return set(np.linspace(0, n_ticks - 1, export_qps[0] + 2)[1:-1].round().astype(int).tolist())
+
+
+def _export_qp(qp, directory: str, tick: int) -> None:
+    from wbc.solvers.qpsolvers_backend import to_qpsolvers_problem
+
+    if qp.b_soc.size:  # exact cones are not a QP: nothing to export
+        return
+    to_qpsolvers_problem(qp).save(str(Path(directory) / f"tick{tick:06d}.npz"))
 
 
 def _goal(scene: Scene, cfg: Config):
@@ -311,7 +369,7 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
 
 
 def _terminal(L, i: int, scene: Scene) -> bool:
-    """Stop early on a fall, a drop or a wall contact."""
+    """Stop early on a fall, a drop or a wall contact (and, in the loop, persistent QP failure)."""
     if L["wall_contact"][i] or L["base_pos"][i, 2] < 0.2:
         return True
     rel = L["object_pos"][i] - L["tray_pos"][i]

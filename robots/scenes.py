@@ -25,9 +25,12 @@ TRAY_HALF_SIDE = 0.1
 OBJECT_BODY = "object"
 OBJECT_JOINT = "object_root"
 OBJECT_START_PENETRATION = 1e-4
-TRAY_CONTACT_TIMECONST = 0.005
-"""Time constant (s) of the tray/object contact: stiffer than MuJoCo's default 0.02 s, whose soft
-contact lets a cube rock on its corners at ~8 Hz when the tray accelerates (>= 2 time steps)."""
+TRAY_CONTACT_TIMECONST = 0.002
+"""Time constant (s) of the tray/object contact, used as max(this, 2 time steps) (MuJoCo's
+stability limit). MuJoCo's default 0.02 s lets a cube rock on its corners at ~8 Hz when the tray
+accelerates; at 0.005 s the residual sub-0.01-degree rocking at every footstep still "walks" the
+cube across the tray at ~0.13 mm/s (3.3 mm over the default course, 5.1 mm for the 6 cm cube,
+whatever mu, time step, solimp or noslip iterations); at 0.002 s that creep drops about fourfold."""
 
 # collision bits: robot geoms have contype 2 / conaffinity 1 (no self-collision); world geoms 1 / 2;
 # the object 1 / 1 (touches the world and the robot, the tray only through the explicit pair).
@@ -104,9 +107,12 @@ def build_scene(
     lintel_height: float = 0.65,
     freeze_robot: bool = False,
     robot: Robot | None = None,
+    walk_length: float = 0.0,
 ) -> Scene:
     """Build scene ``name`` with the object ``obj`` on the tray.
 
+    ``walk_length`` (m, ``walk`` only): how far the object travels along -y; 0 keeps the course's
+    start-to-goal distance.
     ``freeze_robot`` welds every robot body in its start pose (no joints, no actuators): a static
     tray for tests of the contact model. ``lintel_height`` changes the course's gap height.
     """
@@ -117,7 +123,10 @@ def build_scene(
     require_positive("sim.timestep", timestep)
     robot = robot or Robot()
     course = paper_course(lintel_height) if name == "course" else Course()
-    course = Course(course.blocks, course.wall, ground_friction)
+    goal = course.object_goal
+    if name == "walk" and walk_length > 0:
+        goal = (course.object_start[0], course.object_start[1] - walk_length, course.object_start[2])
+    course = Course(course.blocks, course.wall, ground_friction, course.object_start, goal)
     q0 = start_configuration(robot, obj.side, course.object_start)
 
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
@@ -136,7 +145,7 @@ def build_scene(
     pair.geomname1, pair.geomname2 = "tray", OBJECT_BODY
     pair.condim = 3
     pair.friction = [obj.friction, obj.friction, 0.005, 0.0001, 0.0001]
-    pair.solref = [TRAY_CONTACT_TIMECONST, 1.0]
+    pair.solref = [max(TRAY_CONTACT_TIMECONST, 2.0 * timestep), 1.0]
     excl = spec.add_exclude()
     excl.bodyname1, excl.bodyname2 = "tray", OBJECT_BODY
     model = spec.compile()

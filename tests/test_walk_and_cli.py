@@ -80,7 +80,8 @@ def test_cli_run_json_and_log(tmp_path):
         assert key in s, key
     assert set(s["tick_us"]) >= {"median", "p99", "max"} and set(s["solve_us"]) >= {"median", "p99"}
     log = load_log(lg)
-    again = compute_metrics(log)  # the summary is recomputable from the log
-    assert again["R"] == pytest.approx(s["R"]) and again["slip_max_m"] == pytest.approx(s["slip_max_m"])
+    again = compute_metrics(log)  # the summary is recomputable from the (float32) log
+    assert again["R"] == pytest.approx(s["R"], rel=1e-5) and again["slip_max_m"] == pytest.approx(s["slip_max_m"], abs=1e-6)
+    assert again["T"] == pytest.approx(s["T"], abs=1e-6) and again["status"] == s["status"]
     bad = _waiter("run", "--set", "scenario.name=stand", "--set", "controller.solver=nope")
     assert bad.returncode == 2 and "controller.solver 'nope'" in bad.stderr and "daqp" in bad.stderr

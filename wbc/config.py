@@ -38,8 +38,10 @@ class ControllerConfig:
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
     ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior
     point solvers solve), then hold."""
-    fallback_solver: str = "proxqp,clarabel"
-    """Comma-separated solver names tried in order when the main solve fails."""
+    fallback_solver: str = "clarabel"
+    """Comma-separated solver names tried in order when the main solve fails. Clarabel (interior
+    point, 0.1 s time limit) proves infeasibility in ~2 ms; ProxQP is not a default because on an
+    infeasible QP its inner loop can run for tens of seconds whatever its ``max_iter``."""
     residual_tol: float = 1e-6
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
     kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])

@@ -28,6 +28,7 @@ class ClarabelAdapter(SolverAdapter):
         # tight targets: on these QPs Clarabel then ends "AlmostSolved" with residuals ~1e-16,
         # where its default targets leave 1e-3 violations
         self.settings.tol_gap_abs = self.settings.tol_gap_rel = self.settings.tol_feas = 1e-10
+        self.settings.time_limit = 0.1  # s: 100 control periods; a regular solve takes ~1-3 ms
 
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
         n = qp.n

@@ -18,7 +18,7 @@ NOISY = {"highs"}  # prints a banner from C
 # Solver options: quiet, and tolerances tight enough for the closed loop.
 OPTIONS = {
     "osqp": dict(eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polish=True, verbose=False),
-    "proxqp": dict(eps_abs=1e-8, eps_rel=0.0, verbose=False),
+    "proxqp": dict(eps_abs=1e-8, eps_rel=0.0, max_iter=1000, verbose=False),  # bounded: an infeasible QP otherwise runs for minutes
     "piqp": dict(verbose=False),
     "clarabel": dict(verbose=False),
     "highs": dict(verbose=False, log_to_console=False, output_flag=False, time_limit=0.1, qp_iteration_limit=20000),
@@ -37,17 +37,7 @@ class QpsolversAdapter(SolverAdapter):
         self.sparse = backend in qpsolvers.sparse_solvers and backend not in qpsolvers.dense_solvers
 
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
-        up, lo = np.isfinite(qp.u_in), np.isfinite(qp.l_in)
-        G = np.vstack([qp.A_in[up], -qp.A_in[lo]])
-        h = np.concatenate([qp.u_in[up], -qp.l_in[lo]])
-        # fixed variables (lb = ub, e.g. a swinging foot's force) become equality rows: two opposite
-        # bounds on one variable are degenerate for several active-set back ends (quadprog)
-        fixed = qp.lbz == qp.ubz
-        A = np.vstack([qp.A_eq, np.eye(qp.n)[fixed]])
-        b = np.concatenate([qp.b_eq, qp.lbz[fixed]])
-        lb = np.where(fixed, -np.inf, qp.lbz)
-        ub = np.where(fixed, np.inf, qp.ubz)
-        problem = qpsolvers.Problem(qp.H, qp.g, G, h, A if b.size else None, b if b.size else None, lb, ub)
+        problem = to_qpsolvers_problem(qp)
         if self.sparse:
             problem.P, problem.G = sp.csc_matrix(problem.P), sp.csc_matrix(problem.G)
             problem.A = sp.csc_matrix(problem.A) if problem.A is not None else None
@@ -73,6 +63,21 @@ class QpsolversAdapter(SolverAdapter):
             dual_residual=_dual_residual(sol) if found else float("nan"),
             solver=self.name,
         )
+
+
+def to_qpsolvers_problem(qp: QPData) -> qpsolvers.Problem:
+    """The QP in qpsolvers' form: two-sided rows split into G x <= h (infinite sides dropped);
+    fixed variables (lb = ub, e.g. a swinging foot's force) become equality rows, because two
+    opposite bounds on one variable are degenerate for several active-set back ends (quadprog)."""
+    up, lo = np.isfinite(qp.u_in), np.isfinite(qp.l_in)
+    G = np.vstack([qp.A_in[up], -qp.A_in[lo]])
+    h = np.concatenate([qp.u_in[up], -qp.l_in[lo]])
+    fixed = qp.lbz == qp.ubz
+    A = np.vstack([qp.A_eq, np.eye(qp.n)[fixed]])
+    b = np.concatenate([qp.b_eq, qp.lbz[fixed]])
+    lb = np.where(fixed, -np.inf, qp.lbz)
+    ub = np.where(fixed, np.inf, qp.ubz)
+    return qpsolvers.Problem(qp.H, qp.g, G, h, A if b.size else None, b if b.size else None, lb, ub)
 
 
 def _dual_residual(sol: qpsolvers.Solution) -> float:

@@ -88,12 +88,17 @@ def usable_solvers() -> tuple[str, ...]:
 
 def make_solver(name: str, *, soc: bool = False) -> SolverAdapter:
     """The adapter for ``name``; a clear error if unknown, unusable, or without SOC when needed."""
+    require_solver(name, soc=soc)
+    return _factory(name)
+
+
+def require_solver(name: str, *, soc: bool = False, key: str = "controller.solver") -> None:
+    """Raise a clear error unless ``name`` is usable here (and handles SOC cones when ``soc``)."""
     usable = usable_solvers()
     if name not in usable:
-        raise UnknownNameError("controller.solver", name, usable)
+        raise UnknownNameError(key, name, usable)
     if soc and name not in SOC_SOLVERS:
         raise WaiterError(
             f"controller.solver = {name!r} cannot handle controller.cone = 'exact' (second-order cones); "
             f"use one of: {', '.join(repr(s) for s in SOC_SOLVERS if s in usable)}"
         )
-    return _factory(name)

@@ -1,0 +1,179 @@
+"""Campaign executors: local processes (default) and Ray; both run :func:`execute_run` per run.
+
+Local: one fresh ``spawn`` process per run, at most ``jobs`` at a time. The process writes its own
+result file atomically, so a crash (segfault, OOM kill) or a timeout of one run is detected by the
+missing file and recorded as that run's row, and the others go on. Ray: one task per run (1 CPU,
+no retries), on a local Ray instance or an existing cluster (``address``).
+
+Both executors set one BLAS/OpenMP thread per run (``jobs`` runs already use the cores), so the
+same campaign gives the same physics columns under either.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import resource
+import time
+import traceback
+from collections import deque
+from multiprocessing.connection import wait
+from typing import Callable
+
+from .campaign import CampaignStore, RunSpec, failure_row, summary_row, write_json_atomic
+
+EXECUTORS = ("local", "ray")
+THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+def execute_run(spec: RunSpec) -> dict:
+    """Run one campaign run in this process and return ``{"row": ..., "latency_hist": ...}``."""
+    from .config import config_from_dict
+    from .scenario import run_episode
+
+    try:
+        cfg = config_from_dict(spec.config)
+        export = (spec.export_qps, os.path.join(spec.export_dir, spec.run_id)) if spec.export_qps else None
+        summary = run_episode(cfg, export_qps=export)
+        summary["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        return {"row": summary_row(spec, summary), "latency_hist": summary.get("latency_hist", {}),
+                "perturbations": summary.get("perturbations", {})}
+    except Exception as exc:  # a run's failure is its row, never the campaign's
+        row = failure_row(spec, "error", f"{type(exc).__name__}: {exc}")
+        row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        return {"row": row, "traceback": traceback.format_exc()}
+
+
+def _child(spec: RunSpec, path: str) -> None:
+    from pathlib import Path
+
+    write_json_atomic(Path(path), execute_run(spec))
+
+
+def run_local(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Callable[[RunSpec, dict], None]) -> None:
+    os.environ.update({k: os.environ.get(k, v) for k, v in THREAD_ENV.items()})
+    ctx = mp.get_context("spawn")
+    pending = deque(specs)
+    running: dict = {}
+    try:
+        while pending or running:
+            while pending and len(running) < jobs:
+                spec = pending.popleft()
+                proc = ctx.Process(target=_child, args=(spec, str(store.result_path(spec))), daemon=False)
+                proc.start()
+                running[proc.sentinel] = (proc, spec, time.monotonic())
+            ready = wait(list(running), timeout=1.0)
+            now = time.monotonic()
+            for sentinel in list(running):
+                proc, spec, t0 = running[sentinel]
+                if sentinel not in ready and now - t0 > spec.timeout_s:
+                    proc.kill()
+                    proc.join()
+                    store.record(spec, failure_row(spec, "timeout_wall", f"killed after {spec.timeout_s:.0f} s of wall time"))
+                elif sentinel in ready:
+                    proc.join()
+                    if not store.done(spec):
+                        store.record(spec, failure_row(spec, "crashed", f"worker process exited with code {proc.exitcode}"))
+                else:
+                    continue
+                del running[sentinel]
+                on_done(spec, store.rows([spec])[0])
+    finally:
+        for proc, _, _ in running.values():
+            proc.kill()
+
+
+def run_ray(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Callable[[RunSpec, dict], None], address: str | None = None) -> None:
+    try:
+        import ray
+    except ImportError:
+        from robots.errors import WaiterError
+
+        raise WaiterError("--executor ray needs Ray: pip install 'legged-waiter[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        kwargs = {"address": address} if address else {"num_cpus": jobs}
+        ray.init(**kwargs, runtime_env={"env_vars": THREAD_ENV}, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
+    remote = ray.remote(num_cpus=1, max_retries=0)(execute_run)
+    try:
+        refs = {}
+        queue = deque(specs)
+        limit = jobs if not address else max(jobs, int(ray.cluster_resources().get("CPU", jobs)))
+        while queue or refs:
+            while queue and len(refs) < limit:
+                spec = queue.popleft()
+                refs[remote.remote(spec)] = (spec, time.monotonic())
+            done, _ = ray.wait(list(refs), num_returns=1, timeout=1.0)
+            now = time.monotonic()
+            for ref in list(refs):
+                spec, t0 = refs[ref]
+                if ref in done:
+                    try:
+                        result = ray.get(ref)
+                        store.record(spec, result.pop("row"), result)
+                    except Exception as exc:  # the worker died
+                        store.record(spec, failure_row(spec, "crashed", f"Ray task failed: {type(exc).__name__}: {exc}"))
+                elif now - t0 > spec.timeout_s:
+                    ray.cancel(ref, force=True)
+                    store.record(spec, failure_row(spec, "timeout_wall", f"cancelled after {spec.timeout_s:.0f} s of wall time"))
+                else:
+                    continue
+                del refs[ref]
+                on_done(spec, store.rows([spec])[0])
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def run_campaign(
+    campaign,
+    out: str,
+    *,
+    jobs: int | None = None,
+    executor: str = "local",
+    address: str | None = None,
+    export_qps: int = 0,
+    progress: bool = True,
+) -> CampaignStore:
+    """Run every run of ``campaign`` that ``out`` does not hold yet; rebuild ``out/runs.csv``."""
+    from robots.errors import UnknownNameError
+
+    if executor not in EXECUTORS:
+        raise UnknownNameError("--executor", executor, EXECUTORS)
+    jobs = jobs or os.cpu_count() or 1
+    if jobs < 1:
+        from robots.errors import ParameterError
+
+        raise ParameterError("--jobs", jobs, "an integer >= 1")
+    store = CampaignStore(out, campaign)
+    specs = campaign.runs()
+    for spec in specs:
+        spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
+        store.save_config(spec)
+    todo = [s for s in specs if not store.done(s)]
+    store.write_table(specs)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc=campaign.name, unit="run", dynamic_ncols=True)
+    failed = 0
+
+    def on_done(spec: RunSpec, row: dict) -> None:
+        nonlocal failed
+        failed += not row.get("success", False)
+        store.write_table(specs)
+        if bar is not None:
+            bar.set_postfix(failed=failed, last=row.get("status", "?"))
+            bar.update(1)
+
+    try:
+        if executor == "local":
+            run_local(store, todo, jobs, on_done)
+        else:
+            run_ray(store, todo, jobs, on_done, address)
+    finally:
+        if bar is not None:
+            bar.close()
+    store.write_table(specs)
+    return store

@@ -1,0 +1,81 @@
+"""The campaign statistics reproduce a hand-computed two-way ANOVA on a synthetic table."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from benchmarks.analysis import analyze
+
+
+def _synthetic(tmp_path, reps=4, seed=1):
+    rng = np.random.default_rng(seed)
+    rows = []
+    effect = {0.4: -0.1, 0.7: 0.0, 1.0: 0.1}  # friction matters, side does not
+    for mu, e in effect.items():
+        for d in (0.06, 0.1):
+            for r in range(reps):
+                rows.append({"run_index": len(rows), "run_id": f"r{len(rows)}", "object.friction": mu, "object.side": d,
+                             "scenario.seed": r, "R": 0.3 + e + rng.normal(0, 0.02), "success": True, "status": "success"})
+    df = pd.DataFrame(rows)
+    df.to_csv(tmp_path / "runs.csv", index=False)
+    (tmp_path / "campaign.json").write_text(json.dumps({"name": "synthetic", "factors": ["object.friction", "object.side"]}))
+    return df
+
+
+def _hand_anova(df):
+    """Classical balanced two-way ANOVA with interaction."""
+    y, a, b = df["R"].to_numpy(), df["object.friction"].to_numpy(), df["object.side"].to_numpy()
+    la, lb = np.unique(a), np.unique(b)
+    r = len(y) // (la.size * lb.size)
+    g = y.mean()
+    ma = {x: y[a == x].mean() for x in la}
+    mb = {x: y[b == x].mean() for x in lb}
+    mab = {(i, j): y[(a == i) & (b == j)].mean() for i in la for j in lb}
+    ss_a = lb.size * r * sum((ma[i] - g) ** 2 for i in la)
+    ss_b = la.size * r * sum((mb[j] - g) ** 2 for j in lb)
+    ss_ab = r * sum((mab[i, j] - ma[i] - mb[j] + g) ** 2 for i in la for j in lb)
+    ss_e = sum(((y[(a == i) & (b == j)] - mab[i, j]) ** 2).sum() for i in la for j in lb)
+    df_e = len(y) - la.size * lb.size
+    out = {}
+    for name, ss, dof in (("object.friction", ss_a, la.size - 1), ("object.side", ss_b, lb.size - 1),
+                          ("object.friction:object.side", ss_ab, (la.size - 1) * (lb.size - 1))):
+        F = (ss / dof) / (ss_e / df_e)
+        out[name] = (ss, F, stats.f.sf(F, dof, df_e))
+    return out
+
+
+def test_anova_matches_the_hand_computation(tmp_path):
+    df = _synthetic(tmp_path)
+    text = analyze(tmp_path)
+    table = pd.read_csv(tmp_path / "analysis" / "anova_R.csv", index_col=0)
+    for source, (ss, F, p) in _hand_anova(df).items():
+        assert table.loc[source, "sum_sq"] == pytest.approx(ss, rel=1e-9)
+        assert table.loc[source, "F"] == pytest.approx(F, rel=1e-9)
+        assert table.loc[source, "p"] == pytest.approx(p, rel=1e-6)
+    assert bool(table.loc["object.friction", "significant"]) and not bool(table.loc["object.side", "significant"])
+    assert "## R (robustness, 1)" in text and "Tukey HSD over `object.friction`" in text
+
+
+def test_pairwise_differences_and_normality(tmp_path):
+    df = _synthetic(tmp_path, reps=6, seed=3)
+    analyze(tmp_path)
+    pw = pd.read_csv(tmp_path / "analysis" / "pairwise.csv")
+    row = pw[(pw["factor"] == "object.friction") & (pw["group1"] == 0.4) & (pw["group2"] == 1.0)].iloc[0]
+    means = df.groupby("object.friction")["R"].mean()
+    assert row["mean_difference"] == pytest.approx(means[1.0] - means[0.4], rel=1e-9)
+    assert row["significant"] and row["ci_lower"] < row["mean_difference"] < row["ci_upper"]
+    side = pw[pw["factor"] == "object.side"].iloc[0]
+    assert not side["significant"]
+    nrm = pd.read_csv(tmp_path / "analysis" / "normality.csv").set_index("metric")
+    assert nrm.loc["R", "normal_at_alpha"]  # Gaussian noise by construction
+    assert 0.0 <= nrm.loc["R", "ks_statistic"] <= 1.0
+
+
+def test_analysis_of_a_missing_directory_is_a_clear_error(tmp_path):
+    from robots.errors import WaiterError
+
+    with pytest.raises(WaiterError, match="no runs.csv"):
+        analyze(tmp_path / "nothing")
