@@ -52,9 +52,9 @@ METRIC_COLUMNS = (
     "status", "success", "error", "slip_max_m", "object_goal_error_m", "R", "R_sim", "T", "S",
     "qp_failures", "fallback_solves", "peak_joint_speed", "base_min_height_m", "base_max_tilt_deg",
     "failure_time_s", "sim_time_s", "wall_time_s", "realtime_factor", "deadline_misses",
-    "setup_s", "peak_rss_mb",
+    "setup_s", "planning_s", "peak_rss_mb",
 )
-TIMING_COLUMNS = ("wall_time_s", "realtime_factor", "deadline_misses", "setup_s", "peak_rss_mb")
+TIMING_COLUMNS = ("wall_time_s", "realtime_factor", "deadline_misses", "setup_s", "planning_s", "peak_rss_mb")
 """Columns that measure this machine, not the physics: they differ between executors and runs."""
 
 
@@ -302,6 +302,22 @@ class CampaignStore:
         """Store a run's row unless its process already did (first write wins)."""
         if not self.done(spec):
             write_json_atomic(self.result_path(spec), {"row": row, **(extra or {})})
+
+    def adopt(self, other: Path, specs: list[RunSpec]) -> int:
+        """Copy the finished runs of campaign directory ``other`` that have the ids of ``specs``
+        (their row's index and swept values are rewritten for this campaign); return the count."""
+        n = 0
+        for spec in specs:
+            src = other / "runs" / f"{spec.run_id}.json"
+            if self.done(spec) or not src.is_file():
+                continue
+            result = json.loads(src.read_text())
+            src_row = result.pop("row")
+            row = summary_row(spec, {})  # this campaign's index, variant and swept columns, in order
+            row.update({k: v for k, v in src_row.items() if k not in ("run_index", "variant", *spec.swept)})
+            write_json_atomic(self.result_path(spec), {"row": row, **result, "reused_from": str(other)})
+            n += 1
+        return n
 
     def rows(self, specs: list[RunSpec]) -> list[dict]:
         out = []

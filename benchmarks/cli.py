@@ -55,7 +55,7 @@ def cmd_campaign(args) -> int:
     camp = load_campaign(args.config, args.set or [])
     out = args.out or f"runs/{camp.name}"
     store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
-                         export_qps=args.export_qps, progress=not args.quiet)
+                         export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()))
     rows = store.rows(camp.runs())
     ok = sum(bool(r.get("success")) for r in rows)
     print(f"campaign {camp.name}: {len(rows)} runs in {store.dir / 'runs.csv'}, {ok} successful, {len(rows) - ok} failed")
@@ -114,6 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", default=None, help="campaign directory (default: runs/<campaign name>)")
     c.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a key in every run (repeatable)")
     c.add_argument("--export-qps", type=int, default=0, metavar="N", help="save N QPs per run (qpsolvers .npz) under DIR/qps/")
+    c.add_argument("--reuse", action="append", metavar="DIR", help="copy finished runs with identical configs from another campaign directory (repeatable)")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.set_defaults(func=cmd_campaign)
     a = sub.add_parser("analyze", help="ANOVA, normality and pairwise tests of a campaign (Markdown + CSV)")

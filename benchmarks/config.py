@@ -49,7 +49,7 @@ class ObjectConfig:
 @dataclass
 class PlannerConfig:
     name: str = "paper"
-    """Object trajectory planner: paper | quintic."""
+    """Object trajectory planner: paper | quintic | ocp."""
     speed: float = 0.15
     """Cruise speed of the object along the path (m/s)."""
     clearance: float = 0.02
@@ -64,6 +64,25 @@ class PlannerConfig:
     com_drop: float = 0.05
     """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
     raibert_gain: float = 0.5
+    ocp_knots: int = 80
+    """ocp: grid intervals of the optimal-control problem (planners/ocp.py)."""
+    ocp_duration: float = 0.0
+    """ocp: fixed duration of the motion (s); 0 = free final time, traded against the other terms."""
+    ocp_w_time: float = 1.0
+    ocp_w_jerk: float = 1.0
+    ocp_w_margin: float = 10.0
+    """ocp: weight of the mean cone utilisation (the friction margin)."""
+    ocp_safety: float = 0.2
+    """ocp: the tray forces stay within (1 - ocp_safety) of the cone."""
+    ocp_max_tilt_deg: float = 15.0
+    ocp_max_acc: float = 2.0
+
+    def ocp_options(self):
+        """The ``ocp_*`` keys as :class:`planners.ocp.OCPOptions` (the speed limit is ``speed``)."""
+        from planners.ocp import OCPOptions
+
+        return OCPOptions(self.ocp_knots, self.ocp_duration, self.ocp_w_time, self.ocp_w_jerk, self.ocp_w_margin,
+                          self.ocp_safety, self.ocp_max_tilt_deg, self.ocp_max_acc, self.speed)
 
 
 @dataclass
@@ -115,6 +134,8 @@ class Config:
             raise UnknownNameError("planner.name", self.planner.name, OBJECT_PLANNERS)
         for key in ("speed", "stance_time", "swing_time", "ramp"):
             require_positive(f"planner.{key}", getattr(self.planner, key))
+        if self.planner.name == "ocp":
+            self.planner.ocp_options().validate()
         if len(self.sim.push_force) != 3:
             raise ParameterError("sim.push_force", self.sim.push_force, "a list of 3 numbers (N)")
         self.perturb.validate()

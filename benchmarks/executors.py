@@ -17,6 +17,7 @@ import resource
 import time
 import traceback
 from collections import deque
+from pathlib import Path
 from multiprocessing.connection import wait
 from typing import Callable
 
@@ -134,8 +135,13 @@ def run_campaign(
     address: str | None = None,
     export_qps: int = 0,
     progress: bool = True,
+    reuse: tuple[str, ...] = (),
 ) -> CampaignStore:
-    """Run every run of ``campaign`` that ``out`` does not hold yet; rebuild ``out/runs.csv``."""
+    """Run every run of ``campaign`` that ``out`` does not hold yet; rebuild ``out/runs.csv``.
+
+    ``reuse``: other campaign directories whose finished runs with the same id (the same resolved
+    config, seed included; runs are deterministic) are copied instead of run again.
+    """
     from robots.errors import UnknownNameError
 
     if executor not in EXECUTORS:
@@ -150,6 +156,8 @@ def run_campaign(
     for spec in specs:
         spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
         store.save_config(spec)
+    for other in reuse:
+        store.adopt(Path(other), specs)
     todo = [s for s in specs if not store.done(s)]
     store.write_table(specs)
     bar = None

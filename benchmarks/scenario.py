@@ -46,8 +46,15 @@ def make_planner(cfg: Config, scene: Scene, object_start: np.ndarray | None = No
     course = scene.course
     if object_start is not None:
         course = dataclasses.replace(course, object_start=tuple(float(x) for x in object_start))
-    traj = plan_object_path(pc.name, course, scene.obj.side, pc.speed, clearance=pc.clearance,
-                            start_delay_s=pc.start_delay, ramp_s=pc.ramp)
+    if pc.name == "ocp":
+        from planners.ocp import plan_ocp
+
+        o = scene.obj
+        traj = plan_ocp(course, o.mass, o.side, o.friction, cfg.controller.cone, cfg.controller.cone_edges, pc.ocp_options(),
+                        clearance=pc.clearance, start_delay_s=pc.start_delay, ramp_s=pc.ramp)
+    else:
+        traj = plan_object_path(pc.name, course, scene.obj.side, pc.speed, clearance=pc.clearance,
+                                start_delay_s=pc.start_delay, ramp_s=pc.ramp)
     gait = TrotScheduler(pc.stance_time, pc.swing_time, cfg.controller.min_normal_force, cfg.controller.normal_force_ramp_s,
                          start_s=pc.start_delay)
     return WalkingPlanner(traj, gait, step_height=pc.step_height, com_drop=pc.com_drop, raibert_gain=pc.raibert_gain)
@@ -255,6 +262,7 @@ def run_episode(
         "deadline_misses": int(np.sum(arrays["tick_us"] > dt * 1e6)),
         "fallback_solves": ctrl.fallbacks,
         "setup_s": setup_s,
+        "planning_s": getattr(getattr(planner, "traj", None), "planning_time_s", 0.0),
         "compile_s": ctrl.compiled.compile_time_s,
         "codegen": ctrl.compiled.mode,
         "stopped_early": bool(stop_reason),

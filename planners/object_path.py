@@ -23,7 +23,7 @@ from robots.course import Course
 from robots.errors import ParameterError, UnknownNameError
 
 GRAVITY = 9.81
-OBJECT_PLANNERS = ("paper", "quintic")
+OBJECT_PLANNERS = ("paper", "quintic", "ocp")
 
 
 @dataclass
@@ -105,7 +105,15 @@ class TimeLaw:
 
 
 class ObjectTrajectory:
-    """p(t) = start + s(t) u (horizontal) with z = z(y): position, velocity, acceleration in {W}."""
+    """p(t) = start + s(t) u (horizontal) with z = z(y): position, velocity, acceleration in {W}.
+
+    The shared planner interface: ``traj(t) -> (p, v, a)``, ``duration``, and, when ``tilts`` is
+    True, ``traj.tilt(t) -> (R_tilt, omega, omega_dot)``, the tray's rotation from its start
+    orientation and its angular velocity and acceleration in {W} (level trajectories do not tilt).
+    """
+
+    tilts = False
+    planning_time_s = 0.0
 
     def __init__(self, spec: PathSpec, z_of_y) -> None:
         self.spec = spec
@@ -141,8 +149,9 @@ class ObjectTrajectory:
 
 def plan_object_path(name: str, course: Course, side: float, speed: float, clearance: float = 0.02,
                      start_delay_s: float = 0.5, ramp_s: float = 2.0) -> ObjectTrajectory:
-    """Plan the object's trajectory from ``course.object_start`` to ``course.object_goal``."""
-    if name not in OBJECT_PLANNERS:
+    """Plan the object's trajectory from ``course.object_start`` to ``course.object_goal`` with
+    ``paper`` or ``quintic`` (``ocp`` needs the object and the cone: :func:`planners.ocp.plan_ocp`)."""
+    if name not in ("paper", "quintic"):
         raise UnknownNameError("planner.name", name, OBJECT_PLANNERS)
     if not speed > 0:
         raise ParameterError("planner.speed", speed, "a speed > 0 m/s")

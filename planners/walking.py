@@ -7,6 +7,8 @@ import numpy as np
 from wbc.references import ContactState, References
 
 from .base import Planner, PlannerState
+from robots.state import matrix_to_quat_wxyz, quat_wxyz_to_matrix
+
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
 from .swing import swing_reference
@@ -15,7 +17,8 @@ from .swing import swing_reference
 class WalkingPlanner(Planner):
     """References for walking while carrying the object (paper IV-B).
 
-    - Object: the planned trajectory (position, velocity, acceleration), tray level, heading fixed.
+    - Object: the planned trajectory (position, velocity, acceleration); the tray level with the start's
+      heading, or tilted as the trajectory says (``ocp``). The CoM follows the position, not the tilt.
     - CoM: the object's reference composed with the initial object-to-CoM offset in x, y (the
       paper's "+*"; the heading is constant along this path); its height follows the object's dip
       down to at most ``com_drop`` below the start (a smooth saturation), the arm takes the rest.
@@ -54,6 +57,7 @@ class WalkingPlanner(Planner):
         self.nominal[:, 2] = 0.0
         self.refs.base_quat[:] = state.base_quat
         self.refs.obj_quat[:] = state.obj_quat
+        self.R_obj0 = quat_wxyz_to_matrix(state.obj_quat)
         self.refs.foot_pos[:] = state.feet
         self.foot_z0 = state.feet[:, 2].copy()
 
@@ -76,6 +80,10 @@ class WalkingPlanner(Planner):
         r = self.refs
         p, v, a = self.traj(t)
         r.obj_pos[:], r.obj_vel[:], r.obj_acc[:] = p, v, a
+        if self.traj.tilts:
+            R, w, wd = self.traj.tilt(t)
+            r.obj_quat[:] = matrix_to_quat_wxyz(R @ self.R_obj0)
+            r.obj_omega[:], r.obj_omega_dot[:] = w, wd
         r.com_pos[:], r.com_vel[:], r.com_acc[:] = self.com_reference(t)
         phase = self.gait.update(t, state.foot_contact)
         self.contact.stance[:] = phase.stance

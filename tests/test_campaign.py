@@ -143,7 +143,18 @@ def test_unknown_campaign_name_lists_the_shipped_ones():
 def test_shipped_campaigns_resolve():
     counts = {name: len(load_campaign(name).runs()) for name in ("paper", "solvers", "cones", "planners", "quick")}
     assert counts["paper"] == 27 * 5
-    assert counts["cones"] == 7 * 3
+    assert counts["cones"] == 7 * 2 and counts["solvers"] >= 10
     paper = load_campaign("paper").runs()
     assert paper[0].config["controller"]["solver"] == "daqp" and paper[0].config["controller"]["cone_edges"] == 4
     assert paper[0].config["perturb"]["push_max_n"] == 15.0
+
+
+def test_reuse_copies_runs_with_identical_configs(resumed_quick, tmp_path):
+    src = resumed_quick[0]
+    t0 = time.monotonic()
+    store = run_campaign(load_campaign(QUICK), str(tmp_path), progress=False, reuse=(str(src),))
+    assert time.monotonic() - t0 < 30  # nothing was simulated
+    a = pd.read_csv(src / "runs.csv")
+    b = pd.read_csv(store.dir / "runs.csv")
+    pd.testing.assert_frame_equal(a, b)
+    assert all("reused_from" in json.loads(p.read_text()) for p in (tmp_path / "runs").glob("*.json"))
