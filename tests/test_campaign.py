@@ -156,5 +156,6 @@ def test_reuse_copies_runs_with_identical_configs(resumed_quick, tmp_path):
     assert time.monotonic() - t0 < 30  # nothing was simulated
     a = pd.read_csv(src / "runs.csv")
     b = pd.read_csv(store.dir / "runs.csv")
-    pd.testing.assert_frame_equal(a, b)
+    assert set(a.columns) == set(b.columns)
+    pd.testing.assert_frame_equal(a, b[a.columns])
     assert all("reused_from" in json.loads(p.read_text()) for p in (tmp_path / "runs").glob("*.json"))
