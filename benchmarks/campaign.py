@@ -23,8 +23,8 @@ A campaign file::
 Every run has an id, a hash of its resolved config (seed included). A finished run is one JSON file
 ``DIR/runs/<id>.json``, written atomically by the process that ran it; ``runs.csv`` is rebuilt from
 those files (atomically) after every run. So a campaign killed at any moment (even ``kill -9``)
-loses at most the runs in flight, and running it again does only the runs without a file: no
-duplicate, torn or lost rows. A run that raises, crashes or times out is a row whose ``status``
+loses at most the runs in flight, and running it again does only the runs without a file, or whose
+file was made by other code (the row's ``code_digest``): no duplicate, torn or lost rows. A run that raises, crashes or times out is a row whose ``status``
 says so and whose ``error`` says why; the campaign goes on.
 """
 
@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import functools
 import hashlib
 import itertools
 import json
@@ -219,6 +220,25 @@ def load_campaign(name_or_path: str, overrides: Iterable[str] = ()) -> Campaign:
     return camp
 
 
+CODE_PACKAGES = ("robots", "wbc", "planners")
+RUN_MODULES = ("benchmarks/campaign.py", "benchmarks/config.py", "benchmarks/executors.py", "benchmarks/metrics.py",
+               "benchmarks/perturb.py", "benchmarks/runlog.py", "benchmarks/scenario.py")
+
+
+@functools.cache
+def code_digest() -> str:
+    """Hash of the code that makes a run's row (the robot, controller and planner packages with the
+    robot models, and the run/row modules of ``benchmarks``; not analysis or plotting): a stored run
+    counts as done (on resume or ``--reuse``) only when it was made by the same code."""
+    h = hashlib.sha256()
+    root = Path(__file__).resolve().parent.parent
+    files = [p for pkg in CODE_PACKAGES for p in (root / pkg).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    for path in sorted(files + [root / m for m in RUN_MODULES]):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:12]
+
+
 def package_versions() -> dict[str, str]:
     out = {}
     for name in VERSION_PACKAGES:
@@ -241,6 +261,7 @@ def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
         for stat, v in stats.items():
             row[f"stage_us.{stage}.{stat}"] = v
     row["config_hash"] = spec.run_id
+    row["code_digest"] = code_digest()
     row.update(package_versions())
     return row
 
@@ -276,6 +297,13 @@ def _csv_value(v: Any) -> Any:
     return v
 
 
+def _same_code(result: Path) -> bool:
+    if not result.is_file():
+        return False
+    with open(result) as fh:
+        return json.load(fh)["row"].get("code_digest") == code_digest()
+
+
 class CampaignStore:
     """The on-disk state of a campaign directory: ``campaign.json``, ``configs/``, ``runs/``, ``runs.csv``."""
 
@@ -291,7 +319,8 @@ class CampaignStore:
         return self.runs_dir / f"{spec.run_id}.json"
 
     def done(self, spec: RunSpec) -> bool:
-        return self.result_path(spec).is_file()
+        """A result of this run made by the current code exists (older code's results are redone)."""
+        return _same_code(self.result_path(spec))
 
     def save_config(self, spec: RunSpec) -> None:
         p = self.dir / "configs" / f"{spec.run_id}.json"
@@ -309,7 +338,7 @@ class CampaignStore:
         n = 0
         for spec in specs:
             src = other / "runs" / f"{spec.run_id}.json"
-            if self.done(spec) or not src.is_file():
+            if self.done(spec) or not _same_code(src):
                 continue
             result = json.loads(src.read_text())
             src_row = result.pop("row")

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmarks.campaign import RunSpec, is_timing_column, load_campaign
+from benchmarks.campaign import CampaignStore, RunSpec, code_digest, is_timing_column, load_campaign
 from benchmarks.config import ConfigError
 from benchmarks.executors import execute_run, run_campaign
 from robots.errors import UnknownNameError
@@ -143,7 +143,7 @@ def test_unknown_campaign_name_lists_the_shipped_ones():
 def test_shipped_campaigns_resolve():
     counts = {name: len(load_campaign(name).runs()) for name in ("paper", "solvers", "cones", "planners", "quick")}
     assert counts["paper"] == 27 * 5
-    assert counts["cones"] == 7 * 2 and counts["solvers"] >= 10 and counts["planners"] == 2 * 27
+    assert counts["cones"] == 7 * 2 and counts["solvers"] >= 10 and counts["planners"] == 3 * 27
     paper = load_campaign("paper").runs()
     assert paper[0].config["controller"]["solver"] == "daqp" and paper[0].config["controller"]["cone_edges"] == 4
     assert paper[0].config["perturb"]["push_max_n"] == 15.0
@@ -159,3 +159,18 @@ def test_reuse_copies_runs_with_identical_configs(resumed_quick, tmp_path):
     assert set(a.columns) == set(b.columns)
     pd.testing.assert_frame_equal(a, b[a.columns])
     assert all("reused_from" in json.loads(p.read_text()) for p in (tmp_path / "runs").glob("*.json"))
+
+
+def test_runs_of_other_code_are_redone_not_reused(resumed_quick, tmp_path):
+    src = resumed_quick[0]
+    camp = load_campaign(QUICK)
+    specs = camp.runs()
+    copy = tmp_path / "copy"
+    (copy / "runs").mkdir(parents=True)
+    for p in (src / "runs").glob("*.json"):
+        result = json.loads(p.read_text())
+        assert result["row"]["code_digest"] == code_digest()
+        result["row"]["code_digest"] = "other code"
+        (copy / "runs" / p.name).write_text(json.dumps(result))
+    assert not any(CampaignStore(copy, camp).done(s) for s in specs)
+    assert CampaignStore(tmp_path / "fresh", camp).adopt(copy, specs) == 0

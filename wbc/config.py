@@ -11,6 +11,7 @@ from .codegen import MODES
 from .tasks.object_task import OBJECT_TASKS
 
 FAILURE_POLICIES = ("hold", "fallback")
+TERMS = ("numeric", "symbolic")
 
 
 @dataclass
@@ -34,6 +35,11 @@ class ControllerConfig:
     """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
     contact's rattle back into the CoM task and sustain a rocking of small cubes on the tray."""
     codegen: str = "auto"
+    terms: str = "numeric"
+    """Where the robot terms come from: ``numeric`` (Pinocchio each tick, fed to the QP function as
+    parameters) or ``symbolic`` (CasADi expressions of (q, v) from pinocchio.casadi or adam, compiled
+    like the QP function; see wbc.robot_terms_symbolic). The default is the faster one as measured
+    by benchmarks/tick_latency.py (results/tick_latency.md)."""
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
     ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior
@@ -73,6 +79,8 @@ class ControllerConfig:
             raise UnknownNameError("controller.object_task", self.object_task, OBJECT_TASKS)
         if self.codegen not in MODES:
             raise UnknownNameError("controller.codegen", self.codegen, MODES)
+        if self.terms not in TERMS:
+            raise UnknownNameError("controller.terms", self.terms, TERMS)
         if self.on_failure not in FAILURE_POLICIES:
             raise UnknownNameError("controller.on_failure", self.on_failure, FAILURE_POLICIES)
         for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon"):

@@ -14,6 +14,7 @@ class Params:
 
     def __init__(self, blocks: dict[str, ParameterBlock], vector: np.ndarray) -> None:
         self.vector = vector
+        self.blocks = blocks
         self._views: dict[str, np.ndarray] = {}
         for name, blk in blocks.items():
             r, c = blk.shape

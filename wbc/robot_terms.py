@@ -60,6 +60,7 @@ class RobotTerms:
         self.foot_ids = [robot.frame_ids[f] for f in FOOT_FRAMES]
         self.obj_id = robot.frame_ids[OBJECT_FRAME]
         self._zero_a = np.zeros(robot.nv)
+        self.mass = robot.mass
         s = self.half_side
         self.vertices_B = np.array([[s, s, -s], [-s, s, -s], [-s, -s, -s], [s, -s, -s]])
         """The cube's bottom vertices (the tray contact points) in {B}: (+-d/2, +-d/2, -d/2)."""
@@ -81,7 +82,7 @@ class RobotTerms:
         self.h[:] = pin.nonLinearEffects(m, d, q, v)
         pin.ccrba(m, d, q, v)
         self.com[:] = d.com[0]
-        self.vcom[:] = d.vcom[0]
+        self.vcom[:] = d.hg.linear / self.mass  # ccrba fills hg, not vcom
         self.I_com[:] = d.Ig.inertia
         pin.computeJointJacobians(m, d, q)
         pin.forwardKinematics(m, d, q, v, self._zero_a)

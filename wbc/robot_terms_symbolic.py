@@ -1,0 +1,217 @@
+"""Robot terms of the QP as CasADi expressions of Pinocchio's state (q, v): ``controller.terms = "symbolic"``.
+
+The same blocks as :mod:`wbc.robot_terms` (:data:`~wbc.robot_terms.TERM_BLOCKS`, same frames, same
+conventions), built symbolically once by one of two libraries:
+
+- ``pinocchio.casadi`` when it is importable (e.g. a conda-forge Pinocchio): the numeric path's
+  calls, made on Pinocchio's CasADi-scalar model;
+- otherwise ``adam-robotics[casadi]`` (PyPI), reading the same MuJoCo model
+  (``KinDynComputations.from_mujoco_model``) with the body-fixed velocity representation, which
+  is Pinocchio's free-flyer convention (base twist in the base frame).
+
+The two libraries differ from Pinocchio in state conventions; :func:`adam_state` converts in one
+place: Pinocchio's q = [p_W; quaternion (x, y, z, w); joints] becomes adam's 4 x 4 base transform
+and joint vector, and v = [v_B; omega_B; q_dot] is adam's body-fixed base velocity as it is. Only
+the centroidal momentum matrix is taken in adam's mixed representation (base velocity
+[p_dot_W; omega_W]), with v mapped by :func:`mixed_base_velocity`.
+
+adam knows bodies (links), not Pinocchio's operational frames (the foot contact points, the tray
+top, the object CoM frame {B}); those are a link plus a constant offset read from the Pinocchio
+model built from the same file, and the offset is applied here: LOCAL Jacobians and spatial
+accelerations move with the adjoint of the offset, the feet's world-aligned point Jacobians and
+classical accelerations are formed from the link's LOCAL quantities.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import logging
+
+import casadi as ca
+import numpy as np
+import pinocchio as pin
+
+from robots import FOOT_FRAMES, OBJECT_FRAME, Robot
+
+from .codegen import BufferedFunction
+from .robot_terms import TERM_BLOCKS
+from .symbolic import quat_wxyz_to_matrix
+
+log = logging.getLogger(__name__)
+
+BACKENDS = ("pinocchio.casadi", "adam")
+
+
+def available_backend() -> str:
+    """The symbolic library used: ``pinocchio.casadi`` when importable, else ``adam``."""
+    if importlib.util.find_spec("pinocchio.casadi") is not None:
+        return "pinocchio.casadi"
+    if importlib.util.find_spec("adam") is None:
+        raise ImportError("controller.terms = 'symbolic' needs pinocchio.casadi or adam-robotics[casadi] "
+                          "(pip install 'adam-robotics[casadi]')")
+    return "adam"
+
+
+def _skew(r: ca.SX | np.ndarray) -> ca.SX:
+    return ca.vertcat(ca.horzcat(0, -r[2], r[1]), ca.horzcat(r[2], 0, -r[0]), ca.horzcat(-r[1], r[0], 0))
+
+
+def adam_state(q: ca.SX, v: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+    """Pinocchio (q, v) -> adam's (base transform w_H_B, joint positions, base velocity, joint velocities).
+
+    Pinocchio stores the base quaternion as (x, y, z, w); the base velocity is body-fixed in both.
+    """
+    R = quat_wxyz_to_matrix(ca.vertcat(q[6], q[3], q[4], q[5]))
+    H = ca.vertcat(ca.horzcat(R, q[:3]), ca.horzcat(0, 0, 0, 1))
+    return H, q[7:], v[:6], v[6:]
+
+
+def mixed_base_velocity(R_base: ca.SX, v: ca.SX) -> ca.SX:
+    """Body-fixed v = [v_B; omega_B; q_dot] -> mixed [R v_B; R omega_B; q_dot]."""
+    return ca.vertcat(ca.mtimes(R_base, v[:3]), ca.mtimes(R_base, v[3:6]), v[6:])
+
+
+def frame_offsets(robot: Robot) -> dict[str, tuple[str, pin.SE3]]:
+    """For the feet and {B}: (the body the frame is fixed to, the frame's pose in that body)."""
+    m = robot.model
+    out = {}
+    for name in FOOT_FRAMES + (OBJECT_FRAME,):
+        frame = m.frames[robot.frame_ids[name]]
+        body = frame
+        while body.type != pin.FrameType.BODY:
+            body = m.frames[body.parentFrame]
+        out[name] = (body.name, body.placement.inverse() * frame.placement)
+    return out
+
+
+def _adam_blocks(robot: Robot, q: ca.SX, v: ca.SX) -> dict[str, ca.SX]:
+    from adam.casadi import KinDynComputations
+    from adam.core.constants import Representations
+
+    gravity = np.concatenate([robot.model.gravity.linear, np.zeros(3)])
+    kd = KinDynComputations.from_mujoco_model(robot.mj_model, joints_name_list=list(robot.joint_names), gravity=gravity)
+    H, s, vb, ds = adam_state(q, v)
+    R_base = H[:3, :3]
+    kd.set_frame_velocity_representation(Representations.MIXED_REPRESENTATION)
+    A_g = kd.centroidal_momentum_matrix(H, s)  # momentum about the CoM, world-aligned
+    kd.set_frame_velocity_representation(Representations.BODY_FIXED_REPRESENTATION)
+    out = {"M": kd.mass_matrix(H, s), "h": kd.bias_force(H, s, vb, ds)}
+    # a rigid rotation about the CoM has no linear part in mixed coordinates' angular momentum row:
+    # h_ang = A_g[3:, 3:6] omega_W, so that block is the composite inertia about the CoM (ccrba's Ig)
+    out["I_com"] = A_g[3:6, 3:6]
+    out["com"] = kd.CoM_position(H, s)
+    out["vcom"] = ca.mtimes(A_g[:3, :], mixed_base_velocity(R_base, v)) / kd.get_total_mass()
+
+    def link(name):
+        T = kd.forward_kinematics(name, H, s)
+        J = kd.jacobian(name, H, s)  # LOCAL (body-fixed) 6 x nv
+        drift = ca.mtimes(kd.jacobian_dot(name, H, s, vb, ds), v)  # LOCAL spatial acceleration at a = 0
+        return T[:3, :3], T[:3, 3], J, drift
+
+    J_feet, drift_feet, p_feet, v_feet = [], [], [], []
+    offsets = frame_offsets(robot)
+    for foot in FOOT_FRAMES:
+        body, off = offsets[foot]
+        R, p, J, drift = link(body)
+        r = off.translation
+        J_point = ca.mtimes(R, J[:3, :] - ca.mtimes(_skew(r), J[3:, :]))
+        V = ca.mtimes(J, v)
+        w, v_r = V[3:], V[:3] + ca.cross(V[3:], ca.DM(r))
+        a_r = drift[:3] + ca.cross(drift[3:], ca.DM(r))
+        J_feet.append(J_point)
+        drift_feet.append(ca.mtimes(R, a_r + ca.cross(w, v_r)))  # classical acceleration of the point
+        p_feet.append(p + ca.mtimes(R, ca.DM(r)))
+        v_feet.append(ca.mtimes(J_point, v))
+    out.update(J_feet=ca.vertcat(*J_feet), drift_feet=ca.vertcat(*drift_feet),
+               p_feet=ca.horzcat(*p_feet), v_feet=ca.horzcat(*v_feet))
+    body, off = offsets[OBJECT_FRAME]
+    R, p, J, drift = link(body)
+    Ad_inv = ca.DM(off.inverse().action)  # LOCAL twists and spatial accelerations of the body -> {B}
+    out["J_obj"] = ca.mtimes(Ad_inv, J)
+    out["drift_obj"] = ca.mtimes(Ad_inv, drift)
+    out["V_obj"] = ca.mtimes(out["J_obj"], v)
+    out["R_obj"] = ca.mtimes(R, ca.DM(off.rotation))
+    out["p_obj"] = p + ca.mtimes(R, ca.DM(off.translation))
+    return out
+
+
+def _pinocchio_casadi_blocks(robot: Robot, q: ca.SX, v: ca.SX) -> dict[str, ca.SX]:
+    """The numeric path's Pinocchio calls on the CasADi-scalar model (pinocchio.casadi)."""
+    import pinocchio.casadi as cpin
+
+    model = cpin.Model(robot.model)
+    data = model.createData()
+    LWA, LOCAL = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, pin.ReferenceFrame.LOCAL
+    out = {}
+    cpin.crba(model, data, q)
+    out["M"] = data.M
+    out["h"] = cpin.nonLinearEffects(model, data, q, v)
+    cpin.ccrba(model, data, q, v)
+    out["com"], out["vcom"], out["I_com"] = data.com[0], data.vcom[0], data.Ig.inertia
+    cpin.computeJointJacobians(model, data, q)
+    cpin.forwardKinematics(model, data, q, v, ca.SX.zeros(robot.nv))
+    cpin.updateFramePlacements(model, data)
+    J_feet, drift_feet, p_feet, v_feet = [], [], [], []
+    for foot in FOOT_FRAMES:
+        fid = robot.frame_ids[foot]
+        J_feet.append(cpin.getFrameJacobian(model, data, fid, LWA)[:3, :])
+        drift_feet.append(cpin.getFrameClassicalAcceleration(model, data, fid, LWA).linear)
+        p_feet.append(data.oMf[fid].translation)
+        v_feet.append(cpin.getFrameVelocity(model, data, fid, LWA).linear)
+    out.update(J_feet=ca.vertcat(*J_feet), drift_feet=ca.vertcat(*drift_feet),
+               p_feet=ca.horzcat(*p_feet), v_feet=ca.horzcat(*v_feet))
+    o = robot.frame_ids[OBJECT_FRAME]
+    out["J_obj"] = cpin.getFrameJacobian(model, data, o, LOCAL)
+    out["drift_obj"] = cpin.getFrameAcceleration(model, data, o, LOCAL).vector
+    out["V_obj"] = cpin.getFrameVelocity(model, data, o, LOCAL).vector
+    out["R_obj"], out["p_obj"] = data.oMf[o].rotation, data.oMf[o].translation
+    return out
+
+
+def build_terms_function(robot: Robot, object_side: float, backend: str | None = None) -> tuple[ca.Function, str]:
+    """``robot_terms(q, v) -> terms``: the blocks of TERM_BLOCKS, each column-major, concatenated in order."""
+    backend = backend or available_backend()
+    if backend not in BACKENDS:
+        raise ValueError(f"symbolic backend {backend!r} is not one of {BACKENDS}")
+    robot.add_object_frame(object_side)
+    q, v = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv)
+    blocks = (_pinocchio_casadi_blocks if backend == "pinocchio.casadi" else _adam_blocks)(robot, q, v)
+    R_base = quat_wxyz_to_matrix(ca.vertcat(q[6], q[3], q[4], q[5]))
+    blocks.update(R_base=R_base, omega_base=ca.mtimes(R_base, v[3:6]), q_j=q[7:], v_j=v[6:])
+    terms = ca.vertcat(*[ca.vec(ca.SX(blocks[name])) for name in TERM_BLOCKS])
+    return ca.Function("robot_terms", [q, v], [ca.cse(terms)], ["q", "v"], ["terms"]), backend
+
+
+class SymbolicRobotTerms:
+    """Drop-in for :class:`~wbc.robot_terms.RobotTerms`: the terms from a compiled CasADi function.
+
+    After :meth:`bind`, :meth:`update` writes the function's output straight into the robot-term
+    part of the QP's parameter vector (the first blocks of p, in TERM_BLOCKS order).
+    """
+
+    def __init__(self, robot: Robot, object_side: float, codegen: str = "auto") -> None:
+        self.robot = robot
+        self.function, self.backend = build_terms_function(robot, object_side)
+        log.info("symbolic robot terms from %s", self.backend)
+        self.compiled = BufferedFunction(self.function, codegen)
+        self._q, self._v = self.compiled.inputs
+        self._out = np.ravel(self.compiled.outputs[0])
+        self._dest: np.ndarray | None = None
+
+    def bind(self, params) -> None:
+        """Views of every block, and the destination slice of p (the term blocks must come first, contiguous)."""
+        offset = 0
+        for name in TERM_BLOCKS:
+            blk = params.blocks[name]
+            if blk.offset != offset:
+                raise RuntimeError(f"robot-term block {name!r} is not contiguous in the QP parameters")
+            offset += blk.size
+            setattr(self, name, params[name])
+        self._dest = params.vector[:offset]
+
+    def update(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Evaluate all terms at (q, v) into the bound parameter vector."""
+        self._q[:] = q
+        self._v[:] = v
+        self.compiled()
+        self._dest[:] = self._out
