@@ -80,10 +80,30 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_export_c(args) -> int:
+    from robots import Robot
+
+    from wbc.controller import WholeBodyController
+    from wbc.state_function import export_c
+
+    from .config import load_config
+
+    cfg = load_config(args.config, [*(args.set or []), "controller.codegen=vm"])
+    ctrl = WholeBodyController(Robot(), cfg.controller, cfg.object_spec())
+    files = export_c(ctrl, args.out)
+    for kind, path in files.items():
+        print(f"{kind}: {path}")
+    print(f"robot terms: {json.loads(files['layout'].read_text())['robot_terms']}")
+    print(f"how to call it: {files['source'].parent / 'README.md'}")
+    return 0
+
+
 def _print_summary(s: dict) -> None:
     c = s["config"]
     print(f"scenario {c['scenario']['name']}  solver {c['controller']['solver']}  cone {c['controller']['cone']}"
           f" k={c['controller']['cone_edges']}  object m={c['object']['mass']} mu={c['object']['friction']} d={c['object']['side']}")
+    print(f"robot terms {s['terms']} ({s['terms_backend']})  codegen {s['codegen']}"
+          f"  compile {s['compile_s'] + s['terms_compile_s']:.1f} s")
     print(f"status {s['status']}  sim {s['sim_time_s']:.2f} s  wall {s['wall_time_s']:.2f} s  realtime x{s['realtime_factor']:.2f}  setup {s['setup_s']:.1f} s")
     print(f"R {s['R']:.4f}  R_sim {s['R_sim']:.4f}  T {s['T']:.4f} m  S {s['S']:.3f}  slip {s['slip_max_m'] * 1e3:.3f} mm"
           f"  goal error {s['object_goal_error_m'] * 1e3:.1f} mm  QP failures {s['qp_failures']}  peak |q_dot| {s['peak_joint_speed']:.2f} rad/s")
@@ -120,6 +140,11 @@ def build_parser() -> argparse.ArgumentParser:
     a = sub.add_parser("analyze", help="ANOVA, normality and pairwise tests of a campaign (Markdown + CSV)")
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
     a.set_defaults(func=cmd_analyze)
+    e = sub.add_parser("export-c", help="write the QP assembly (robot state -> QP data) as C sources into DIR")
+    e.add_argument("config", nargs="?", help="TOML config file (defaults for every missing key)")
+    e.add_argument("--out", required=True, metavar="DIR", help="directory for the .c/.h files, layout and calling note")
+    e.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
+    e.set_defaults(func=cmd_export_c)
     p = sub.add_parser("plot", help="the campaign's figures (PNG + SVG) in DIR/plots/")
     p.add_argument("dir", help="campaign directory (holds runs.csv)")
     p.set_defaults(func=cmd_plot)

@@ -2,7 +2,8 @@
 
 Arrays (T ticks): ``t`` (s); ``object_pos``, ``object_pos_ref`` (m, {W}); ``object_quat_wxyz``;
 ``object_vel``, ``object_acc`` (6-D twist [v; w] and its derivative, world-aligned); ``tray_pos``,
-``tray_quat_wxyz`` (the tray contact frame); ``base_pos``, ``base_quat_wxyz``; ``com_pos``,
+``tray_quat_wxyz`` (the tray contact frame); ``base_pos``, ``base_quat_wxyz``; ``base_vel`` (the
+measured base twist [v; w] in the base frame, Pinocchio's v[:6]); ``com_pos``,
 ``com_pos_ref``; ``tray_forces_qp`` (T x 4 x 3, the QP's tray-on-object forces at the cube's bottom
 vertices, tray frame); ``ground_forces_qp`` (T x 4 x 3, {W}); ``tray_wrench_sim`` (T x 6, net
 contact wrench [f; tau about the object's CoM] of the tray on the object in the simulator, tray
@@ -34,7 +35,7 @@ class RunLog:
         shapes = {
             "t": (), "object_pos": (3,), "object_pos_ref": (3,), "object_quat_wxyz": (4,),
             "object_vel": (6,), "object_acc": (6,), "tray_pos": (3,), "tray_quat_wxyz": (4,),
-            "base_pos": (3,), "base_quat_wxyz": (4,), "com_pos": (3,), "com_pos_ref": (3,),
+            "base_pos": (3,), "base_quat_wxyz": (4,), "base_vel": (6,), "com_pos": (3,), "com_pos_ref": (3,),
             "tray_forces_qp": (4, 3), "ground_forces_qp": (4, 3), "tray_wrench_sim": (6,),
             "tray_forces_sim": (MAX_TRAY_CONTACTS, 3), "tray_points_sim": (MAX_TRAY_CONTACTS, 3),
             "tray_contacts_sim": (), "feet_pos": (4, 3), "joint_pos": (nj,), "joint_vel": (nj,), "tau": (nj,),

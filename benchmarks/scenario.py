@@ -264,6 +264,9 @@ def run_episode(
         "setup_s": setup_s,
         "planning_s": getattr(getattr(planner, "traj", None), "planning_time_s", 0.0),
         "compile_s": ctrl.compiled.compile_time_s,
+        "terms": ctrl.terms_mode,
+        "terms_backend": ctrl.terms.backend,
+        "terms_compile_s": ctrl.terms.compile_time_s,
         "codegen": ctrl.compiled.mode,
         "stopped_early": bool(stop_reason),
         "perturbations": perturb.describe(),
@@ -355,6 +358,7 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     qi = reader.smap.qpos_index
     L["base_pos"][i] = d.qpos[qi[:3]]
     L["base_quat_wxyz"][i] = d.qpos[qi[3:7]]
+    L["base_vel"][i] = reader.v[:6]
     L["com_pos"][i] = ctrl.terms.com
     L["com_pos_ref"][i] = refs.com_pos
     L["tray_forces_qp"][i] = out.tray_forces

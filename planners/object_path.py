@@ -81,9 +81,10 @@ class TimeLaw:
             ramp_len = length / 2.0
         self.cruise = (length - 2 * ramp_len) / speed
         self.duration = delay_s + 2 * self.Tr + self.cruise
+        self._s1 = self._ramp(self.Tr)[0]
 
     def _ramp(self, tau):  # velocity profile 0 -> v, smoothstep (C2); returns (s, v, a) of the ramp
-        x = np.clip(tau / self.Tr, 0.0, 1.0)
+        x = min(max(tau / self.Tr, 0.0), 1.0)
         vel = self.v * (10 * x**3 - 15 * x**4 + 6 * x**5)
         pos = self.v * self.Tr * (2.5 * x**4 - 3 * x**5 + x**6)
         acc = self.v / self.Tr * (30 * x**2 - 60 * x**3 + 30 * x**4)
@@ -93,11 +94,10 @@ class TimeLaw:
         tau = t - self.t0
         if tau <= 0:
             return 0.0, 0.0, 0.0
-        s1, _, _ = self._ramp(self.Tr)
         if tau < self.Tr:
             return self._ramp(tau)
         if tau < self.Tr + self.cruise:
-            return s1 + self.v * (tau - self.Tr), self.v, 0.0
+            return self._s1 + self.v * (tau - self.Tr), self.v, 0.0
         if tau < 2 * self.Tr + self.cruise:
             p, v, a = self._ramp(self.Tr - (tau - self.Tr - self.cruise))
             return self.L - p, v, -a
@@ -122,7 +122,7 @@ class ObjectTrajectory:
         self.length = float(np.linalg.norm(d))
         self.u = d / self.length
         self.law = TimeLaw(self.length, spec.speed, spec.ramp_s, spec.start_delay_s)
-        self.z_of_y = z_of_y  # callable (s, nu) -> derivative nu of z w.r.t. arc length s
+        self.z_of_y = z_of_y  # callable s -> (z, dz/ds, d2z/ds2) at arc length s
 
     @property
     def duration(self) -> float:
@@ -136,7 +136,7 @@ class ObjectTrajectory:
         p[:2] = self.start[:2] + s * self.u
         v[:2] = sd * self.u
         a[:2] = sdd * self.u
-        z, z1, z2 = self.z_of_y(s, 0), self.z_of_y(s, 1), self.z_of_y(s, 2)
+        z, z1, z2 = self.z_of_y(s)
         p[2], v[2], a[2] = z, z1 * sd, z2 * sd**2 + z1 * sdd
         return p, v, a
 
@@ -165,24 +165,39 @@ def plan_object_path(name: str, course: Course, side: float, speed: float, clear
     z_nom = float(start[2])
     if name == "paper":
         z = relax_band(s, z_nom, zmax)
-        spline = CubicSpline(s, z, bc_type="clamped")
-        traj = ObjectTrajectory(spec, lambda ss, nu: float(spline(np.clip(ss, 0, length), nu)))
+        traj = ObjectTrajectory(spec, _spline_profile(CubicSpline(s, z, bc_type="clamped")))
     else:
         traj = ObjectTrajectory(spec, _quintic_profile(s, z_nom, zmax))
     return traj
+
+
+def _spline_profile(spline: CubicSpline):
+    """s -> (z, z', z'') of a cubic spline, clamped to its knots: one interval search and Horner's
+    rule on the spline's coefficients instead of three scipy calls per control tick."""
+    x, c = spline.x, spline.c  # c[k, i]: coefficient of (s - x_i)^(3 - k) on interval i
+    lo, hi = float(x[0]), float(x[-1])
+
+    def f(ss: float) -> tuple[float, float, float]:
+        ss = min(max(ss, lo), hi)
+        i = min(int(np.searchsorted(x, ss, side="right")) - 1, len(x) - 2)
+        h = ss - x[i]
+        c3, c2, c1, c0 = c[0, i], c[1, i], c[2, i], c[3, i]
+        return (float(((c3 * h + c2) * h + c1) * h + c0), float((3 * c3 * h + 2 * c2) * h + c1), float(6 * c3 * h + 2 * c2))
+
+    return f
 
 
 def _quintic_profile(s: np.ndarray, z_nom: float, zmax: np.ndarray):
     """Quintic segments z(s): nominal -> dip -> nominal over the obstacle's span, with margins."""
     blocked = np.isfinite(zmax) & (zmax < z_nom)
     if not blocked.any():
-        return lambda ss, nu: z_nom if nu == 0 else 0.0
+        return lambda ss: (z_nom, 0.0, 0.0)
     z_dip = float(np.min(zmax[blocked])) - 0.005
     s_in, s_out = float(s[blocked][0]), float(s[blocked][-1])
     span = max(0.6, 4.0 * (z_nom - z_dip))  # descend over >= 0.6 m
     knots = [(0.0, z_nom), (max(0.0, s_in - span), z_nom), (s_in, z_dip), (s_out, z_dip), (min(s[-1], s_out + span), z_nom), (float(s[-1]), z_nom)]
 
-    def f(ss, nu):
+    def f(ss):
         for (a, za), (b, zb) in zip(knots[:-1], knots[1:]):
             if ss <= b or b == knots[-1][0]:
                 T = b - a
@@ -190,11 +205,8 @@ def _quintic_profile(s: np.ndarray, z_nom: float, zmax: np.ndarray):
                     continue
                 x = min(max((ss - a) / T, 0.0), 1.0)
                 dz = zb - za
-                if nu == 0:
-                    return za + dz * (10 * x**3 - 15 * x**4 + 6 * x**5)
-                if nu == 1:
-                    return dz / T * (30 * x**2 - 60 * x**3 + 30 * x**4)
-                return dz / T**2 * (60 * x - 180 * x**2 + 120 * x**3)
-        return z_nom if nu == 0 else 0.0
+                return (za + dz * (10 * x**3 - 15 * x**4 + 6 * x**5), dz / T * (30 * x**2 - 60 * x**3 + 30 * x**4),
+                        dz / T**2 * (60 * x - 180 * x**2 + 120 * x**3))
+        return z_nom, 0.0, 0.0
 
     return f

@@ -61,8 +61,9 @@ class WalkingPlanner(Planner):
         self.refs.foot_pos[:] = state.feet
         self.foot_z0 = state.feet[:, 2].copy()
 
-    def com_reference(self, t: float):
-        p, v, a = self.traj(t)
+    def com_reference(self, t: float, pva=None):
+        """CoM position, velocity, acceleration at t (``pva``: the object's reference at t, if known)."""
+        p, v, a = pva if pva is not None else self.traj(t)
         c = p + self.offset
         cv, ca_ = v.copy(), a.copy()
         depth = self.z_obj0 - p[2]  # how far the object is below its start
@@ -84,7 +85,7 @@ class WalkingPlanner(Planner):
             R, w, wd = self.traj.tilt(t)
             r.obj_quat[:] = matrix_to_quat_wxyz(R @ self.R_obj0)
             r.obj_omega[:], r.obj_omega_dot[:] = w, wd
-        r.com_pos[:], r.com_vel[:], r.com_acc[:] = self.com_reference(t)
+        r.com_pos[:], r.com_vel[:], r.com_acc[:] = self.com_reference(t, (p, v, a))
         phase = self.gait.update(t, state.foot_contact)
         self.contact.stance[:] = phase.stance
         self.contact.min_normal_force[:] = phase.min_normal_force

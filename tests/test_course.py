@@ -23,11 +23,6 @@ def blocks_stepped_on(log) -> dict[str, int]:
     return out
 
 
-@pytest.fixture(scope="module")
-def default_course():
-    return run_episode(load_config(None, ["controller.codegen=vm"]), keep_log=True)
-
-
 def test_default_course_succeeds(default_course):
     s = default_course
     assert s["config"]["scenario"]["name"] == "course"

@@ -11,7 +11,7 @@ from .codegen import MODES
 from .tasks.object_task import OBJECT_TASKS
 
 FAILURE_POLICIES = ("hold", "fallback")
-TERMS = ("numeric", "symbolic")
+TERMS = ("auto", "numeric", "symbolic")
 
 
 @dataclass
@@ -35,11 +35,12 @@ class ControllerConfig:
     """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
     contact's rattle back into the CoM task and sustain a rocking of small cubes on the tray."""
     codegen: str = "auto"
-    terms: str = "numeric"
+    terms: str = "auto"
     """Where the robot terms come from: ``numeric`` (Pinocchio each tick, fed to the QP function as
-    parameters) or ``symbolic`` (CasADi expressions of (q, v) from pinocchio.casadi or adam, compiled
-    like the QP function; see wbc.robot_terms_symbolic). The default is the faster one as measured
-    by benchmarks/tick_latency.py (results/tick_latency.md)."""
+    parameters) or ``symbolic`` (CasADi expressions of (q, v) from pinocchio.casadi or adam, evaluated
+    like the QP function; see wbc.robot_terms_symbolic). ``auto`` takes the faster one as measured by
+    benchmarks/tick_latency.py (results/tick_latency.md): symbolic when the functions are compiled
+    (codegen jit, or auto with a C compiler), numeric under CasADi's VM, where Pinocchio is faster."""
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
     ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior

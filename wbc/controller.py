@@ -18,7 +18,7 @@ from .params import Params
 from .qp_builder import QPBuilder, VariableLayout
 from .references import ContactState, References
 from .robot_terms import RobotTerms
-from .robot_terms_symbolic import SymbolicRobotTerms
+from .robot_terms_symbolic import SymbolicRobotTerms, resolve_terms
 from .solvers import SOC_SOLVERS, QPData, Solution, make_solver
 from .tasks import (
     CentroidalWrench,
@@ -74,7 +74,8 @@ class WholeBodyController:
         self.solver = make_solver(cfg.solver, soc=exact)
         names = [n.strip() for n in cfg.fallback_solver.split(",") if n.strip()] if cfg.on_failure == "fallback" else []
         self.fallback = [make_solver(n, soc=exact) for n in names if not (exact and n not in SOC_SOLVERS)]
-        self.terms = (SymbolicRobotTerms(robot, self.obj.side, cfg.codegen) if cfg.terms == "symbolic"
+        self.terms_mode = resolve_terms(cfg.terms, cfg.codegen)
+        self.terms = (SymbolicRobotTerms(robot, self.obj.side, cfg.codegen) if self.terms_mode == "symbolic"
                       else RobotTerms(robot, self.obj.side))
         cols = columns_per_contact(cfg.cone, cfg.cone_edges)
         self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=cols, nj=robot.nj)

@@ -29,6 +29,8 @@ class MomentumObserver:
         self._prev = np.zeros(model.nv)  # tau_c + C^T v - g + r of the previous tick
         self._beta = np.zeros(model.nv)
         self._zero = np.zeros(model.nv)
+        self._eye = np.eye(model.nv)
+        self._swing = np.zeros((4, 3))
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Advance to the state (q, v): integrate the previous tick's terms and recompute r.
@@ -53,26 +55,22 @@ class MomentumObserver:
         """The residual's base linear part as a force in {W} (a push on the trunk's origin)."""
         return R_base @ self.r[:3]
 
-    def feet_forces(self, J_feet: np.ndarray) -> np.ndarray:
-        """F_hat (4 x 3, world): least squares on J_feet^T F_hat = r."""
-        return np.linalg.lstsq(J_feet.T, self.r, rcond=None)[0].reshape(4, 3)
-
     def swing_acceleration(self, M: np.ndarray, J_feet: np.ndarray, stance: np.ndarray) -> np.ndarray:
-        """The observer term J_sw M_c^-1 P J_sw^T F_hat_sw of (14), per foot (4 x 3), zeros in stance."""
-        out = np.zeros((4, 3))
+        """The observer term J_sw M_c^-1 P J_sw^T F_hat_sw of (14), per foot (4 x 3), zeros in stance.
+
+        F_hat solves J_feet^T F_hat = r in the least-squares sense (normal equations, J_feet has full
+        row rank), P = I - J_st^+ J_st projects onto the stance constraints' null space and
+        M_c = P M + I - P is the constraint-consistent inertia. ``M`` holds crba's upper triangle.
+        """
+        out = self._swing
+        out[:] = 0.0
         if stance.all():
             return out
         M = np.triu(M) + np.triu(M, 1).T
         rows_st = np.repeat(stance, 3)
-        J_st = J_feet[rows_st]
-        nv = M.shape[0]
-        if J_st.shape[0]:
-            P = np.eye(nv) - J_st.T @ np.linalg.solve(J_st @ J_st.T, J_st)
-        else:
-            P = np.eye(nv)
-        Mc = P @ M + np.eye(nv) - P
-        sw = ~stance
-        J_sw = J_feet[~rows_st]
-        f_sw = self.feet_forces(J_feet)[sw].reshape(-1)
-        out[sw] = (J_sw @ np.linalg.solve(Mc, P @ (J_sw.T @ f_sw))).reshape(-1, 3)
+        f_sw = np.linalg.solve(J_feet @ J_feet.T, J_feet @ self.r)[~rows_st]
+        J_st, J_sw = J_feet[rows_st], J_feet[~rows_st]
+        P = self._eye - J_st.T @ np.linalg.solve(J_st @ J_st.T, J_st) if J_st.shape[0] else self._eye
+        Mc = P @ M + self._eye - P
+        out[~stance] = (J_sw @ np.linalg.solve(Mc, P @ (J_sw.T @ f_sw))).reshape(-1, 3)
         return out

@@ -51,6 +51,9 @@ TERM_BLOCKS = {
 class RobotTerms:
     """Pinocchio evaluation of everything the QP needs about the robot, written in place."""
 
+    backend = "pinocchio (numeric)"
+    compile_time_s = 0.0
+
     def __init__(self, robot: Robot, object_side: float) -> None:
         self.robot = robot
         self.model = robot.model

@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from robots import FOOT_FRAMES, OBJECT_FRAME, Robot
 
-from .codegen import BufferedFunction
+from .codegen import BufferedFunction, c_compiler
 from .robot_terms import TERM_BLOCKS
 from .symbolic import quat_wxyz_to_matrix
 
@@ -44,12 +44,33 @@ BACKENDS = ("pinocchio.casadi", "adam")
 
 def available_backend() -> str:
     """The symbolic library used: ``pinocchio.casadi`` when importable, else ``adam``."""
-    if importlib.util.find_spec("pinocchio.casadi") is not None:
+    if _has_pinocchio_casadi():
         return "pinocchio.casadi"
     if importlib.util.find_spec("adam") is None:
         raise ImportError("controller.terms = 'symbolic' needs pinocchio.casadi or adam-robotics[casadi] "
                           "(pip install 'adam-robotics[casadi]')")
     return "adam"
+
+
+def resolve_terms(terms: str, codegen: str) -> str:
+    """``controller.terms`` -> "numeric" | "symbolic" (``auto``: symbolic when compiled and available)."""
+    if terms != "auto":
+        return terms
+    compiled = codegen == "jit" or (codegen == "auto" and c_compiler() is not None)
+    has_library = importlib.util.find_spec("adam") is not None or _has_pinocchio_casadi()
+    return "symbolic" if compiled and has_library else "numeric"
+
+
+def _has_pinocchio_casadi() -> bool:
+    try:
+        return importlib.util.find_spec("pinocchio.casadi") is not None
+    except ImportError:
+        return False
+
+
+def describe_backend(name: str) -> str:
+    """The backend as the run summary states it (says why adam was chosen)."""
+    return name if name == "pinocchio.casadi" else "adam (pinocchio.casadi is not importable)"
 
 
 def _skew(r: ca.SX | np.ndarray) -> ca.SX:
@@ -191,9 +212,11 @@ class SymbolicRobotTerms:
 
     def __init__(self, robot: Robot, object_side: float, codegen: str = "auto") -> None:
         self.robot = robot
-        self.function, self.backend = build_terms_function(robot, object_side)
+        self.function, name = build_terms_function(robot, object_side)
+        self.backend = describe_backend(name)
         log.info("symbolic robot terms from %s", self.backend)
         self.compiled = BufferedFunction(self.function, codegen)
+        self.compile_time_s = self.compiled.compile_time_s
         self._q, self._v = self.compiled.inputs
         self._out = np.ravel(self.compiled.outputs[0])
         self._dest: np.ndarray | None = None
