@@ -8,7 +8,8 @@ measured base twist [v; w] in the base frame, Pinocchio's v[:6]); ``com_pos``,
 vertices, tray frame); ``ground_forces_qp`` (T x 4 x 3, {W}); ``tray_wrench_sim`` (T x 6, net
 contact wrench [f; tau about the object's CoM] of the tray on the object in the simulator, tray
 frame); ``tray_forces_sim`` and ``tray_points_sim`` (T x 8 x 3, the simulator's tray/object contact
-forces and points, tray frame, zero-padded; ``tray_contacts_sim`` their count); ``stance`` and
+forces and points, tray frame, zero-padded; ``tray_contacts_sim`` their count; all three from the
+tick's last simulation step, read after it); ``stance`` and
 ``foot_contact`` (T x 4 bool: commanded stance, simulator contact); ``feet_pos`` (T x 4 x 3);
 ``joint_pos``, ``joint_vel``, ``tau`` (T x n, Pinocchio joint order); ``wall_contact`` (T bool);
 ``observer_base_force`` (T x 3, the observer's estimate of an external force at the trunk, {W});

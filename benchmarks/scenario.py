@@ -218,6 +218,7 @@ def run_episode(
         mujoco.mj_step2(m, d)
         for _ in range(substeps - 1):
             mujoco.mj_step(m, d)
+        _log_tray_contacts(L, i, scene, reader)
         L["object_acc"][i, :3] = d.qacc[scene.object_qvel : scene.object_qvel + 3]
         R_obj = d.xmat[scene.object_body].reshape(3, 3)
         L["object_acc"][i, 3:] = R_obj @ d.qacc[scene.object_qvel + 3 : scene.object_qvel + 6]
@@ -350,9 +351,7 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     L["object_vel"][i, :3] = d.qvel[ov : ov + 3]
     L["object_vel"][i, 3:] = R_obj @ d.qvel[ov + 3 : ov + 6]
     L["object_pos_ref"][i] = refs.obj_pos
-    p_tray = d.site_xpos[reader.tray_site]
-    R_tray = d.site_xmat[reader.tray_site].reshape(3, 3)
-    L["tray_pos"][i] = p_tray
+    L["tray_pos"][i] = d.site_xpos[reader.tray_site]
     mujoco.mju_mat2Quat(reader.quat, d.site_xmat[reader.tray_site])
     L["tray_quat_wxyz"][i] = reader.quat
     qi = reader.smap.qpos_index
@@ -363,9 +362,6 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     L["com_pos_ref"][i] = refs.com_pos
     L["tray_forces_qp"][i] = out.tray_forces
     L["ground_forces_qp"][i] = out.ground_forces
-    L["tray_contacts_sim"][i] = reader.tray_contacts(
-        R_tray, p_tray, d.qpos[oq : oq + 3], L["tray_forces_sim"][i], L["tray_points_sim"][i], L["tray_wrench_sim"][i]
-    )
     L["stance"][i] = contact.stance
     L["foot_contact"][i] = foot_contact
     L["feet_pos"][i] = ctrl.terms.p_feet.T
@@ -378,6 +374,17 @@ def _log_row(L, i, t, scene: Scene, reader: SimReader, ctrl, refs, contact, out,
     for s in STAGES:
         L[f"{s}_us"][i] = out.timings[s] * 1e6
     L["qp_status"][i] = 0 if out.success else 1
+
+
+def _log_tray_contacts(L, i: int, scene: Scene, reader: SimReader) -> None:
+    """The simulator's tray/object contact forces of the tick's last step, read after it: MuJoCo
+    computes the constraint forces in mj_step2, so between mj_step1 and mj_step2 ``efc_force``
+    still holds the previous step's forces, indexed by the previous step's constraints."""
+    d = scene.data
+    L["tray_contacts_sim"][i] = reader.tray_contacts(
+        d.site_xmat[reader.tray_site].reshape(3, 3), d.site_xpos[reader.tray_site], d.xpos[scene.object_body],
+        L["tray_forces_sim"][i], L["tray_points_sim"][i], L["tray_wrench_sim"][i],
+    )
 
 
 def _terminal(L, i: int, scene: Scene) -> bool:

@@ -51,3 +51,12 @@ def test_the_object_passes_under_the_lintel(default_course):
 def test_quintic_planner_completes_the_course():
     s = run_episode(load_config(None, ["controller.codegen=vm", "planner.name=quintic"]))
     assert s["success"], s["status"]
+
+
+def test_simulator_tray_forces_push_and_agree_with_the_qp(default_course):
+    """Every simulator tray contact pushes the object away from the tray (the forces are read after
+    the step that computed them), and the robustness from them matches the QP's within 3 %."""
+    log, s = default_course["_log"], default_course
+    assert (log["tray_forces_sim"][..., 2] >= -1e-9).all()
+    assert (log["tray_wrench_sim"][:, 2] > 0).all()
+    assert abs(s["R_sim"] - s["R"]) < 0.03 * s["R"]
