@@ -6,8 +6,9 @@ with more than one level, and ``variant``):
 - an ANOVA (statsmodels OLS, type-II sums of squares) with the main effects and every two-factor
   interaction (the paper's two-way ANOVA; with one factor it is one-way), alpha = 0.05;
 - a one-sample Kolmogorov-Smirnov test of the standardised model residuals against N(0, 1);
-- for each factor, Tukey's HSD pairwise comparisons of its levels (family-wise error rate
-  alpha = 0.05) with the estimated differences of means and their confidence intervals.
+- for each factor, Tukey-Kramer HSD pairwise comparisons of its levels on the ANOVA model's error
+  term (family-wise error rate alpha = 0.05) with the estimated differences of means and their
+  confidence intervals.
 
 Runs whose metric is missing (a run that errored) are left out of that metric's model; failed
 runs with metrics stay in (the paper's metrics are defined for a whole run). Outputs:
@@ -102,25 +103,40 @@ def normality(model) -> dict:
     return {"n": int(r.size), "ks_statistic": float(res.statistic), "p": float(res.pvalue), "normal_at_alpha": bool(res.pvalue >= ALPHA)}
 
 
-def pairwise(df: pd.DataFrame, metric: str, factor: str) -> pd.DataFrame | None:
-    """Tukey HSD of ``metric`` between the levels of ``factor`` (differences of means, CIs)."""
-    from statsmodels.stats.multicomp import pairwise_tukeyhsd
+def pairwise(model, factor_index: int, factor: str) -> pd.DataFrame | None:
+    """Tukey-Kramer HSD of the fitted ANOVA ``model``'s response between the levels of one factor.
 
-    data = _model_data(df, metric, [factor])
-    if data["f0"].nunique() < 2 or data["y"].std() == 0 or data.groupby("f0").size().min() < 2:
+    The error term is the model's (residual mean square and degrees of freedom), not the pooled
+    within-level variance of a one-way test: the other factors' effects then do not widen the
+    intervals of this one (with a dominant factor, a one-way Tukey over a minor one has intervals as
+    wide as the dominant effect). Level means are marginal means (exact for the balanced grids of
+    the shipped campaigns); p-values and intervals come from the studentized range distribution.
+    """
+    from scipy.stats import studentized_range
+
+    frame = model.model.data.frame
+    groups = frame.groupby(f"f{factor_index}")["y"]
+    means, counts = groups.mean(), groups.size()
+    if len(means) < 2 or counts.min() < 2 or model.df_resid < 1:
         return None
-    res = pairwise_tukeyhsd(data["y"].to_numpy(), data["f0"].to_numpy(), alpha=ALPHA)
-    pairs = list(itertools.combinations(res.groupsunique, 2))  # the order of statsmodels' results
-    return pd.DataFrame({
-        "factor": factor,
-        "group1": [a for a, _ in pairs],
-        "group2": [b for _, b in pairs],
-        "mean_difference": res.meandiffs,
-        "p_adjusted": res.pvalues,
-        "ci_lower": res.confint[:, 0],
-        "ci_upper": res.confint[:, 1],
-        "significant": res.reject,
-    })
+    levels = sorted(means.index, key=_level_key)
+    k, mse, dfe = len(levels), float(model.mse_resid), float(model.df_resid)
+    q_crit = float(studentized_range.ppf(1.0 - ALPHA, k, dfe))
+    rows = []
+    for a, b in itertools.combinations(levels, 2):
+        diff = float(means[b] - means[a])
+        se = float(np.sqrt(mse / 2.0 * (1.0 / counts[a] + 1.0 / counts[b])))
+        p = float(studentized_range.sf(abs(diff) / se, k, dfe)) if se > 0 else 0.0
+        rows.append({"factor": factor, "group1": a, "group2": b, "mean_difference": diff, "p_adjusted": p,
+                     "ci_lower": diff - q_crit * se, "ci_upper": diff + q_crit * se, "significant": p < ALPHA})
+    return pd.DataFrame(rows)
+
+
+def _level_key(level: str):
+    try:
+        return (0, float(level), "")
+    except ValueError:
+        return (1, 0.0, level)
 
 
 def cell_summary(df: pd.DataFrame, factors: list[str]) -> pd.DataFrame:
@@ -177,8 +193,8 @@ def analyze(directory: str | Path) -> str:
         norm_rows.append(nrm)
         md += [f"Kolmogorov-Smirnov on the standardised residuals: D = {nrm['ks_statistic']:.3f}, p = {nrm['p']:.3g}"
                f" ({'consistent with' if nrm['normal_at_alpha'] else 'not'} normal at alpha = {ALPHA}).", ""]
-        for f in factors:
-            pw = pairwise(df, metric, f)
+        for i, f in enumerate(factors):
+            pw = pairwise(model, i, f)
             if pw is None:
                 continue
             pw.insert(0, "metric", metric)

@@ -79,3 +79,28 @@ def test_analysis_of_a_missing_directory_is_a_clear_error(tmp_path):
 
     with pytest.raises(WaiterError, match="no runs.csv"):
         analyze(tmp_path / "nothing")
+
+
+def test_tukey_on_the_model_error_equals_statsmodels_in_a_one_way_design(tmp_path):
+    """With one factor the model's error term is the pooled within-level variance, so the
+    Tukey-Kramer table must equal statsmodels' pairwise_tukeyhsd; with a dominant second factor
+    the model's intervals for the minor factor are narrower than a one-way test's."""
+    from statsmodels.stats.multicomp import pairwise_tukeyhsd
+
+    df = _synthetic(tmp_path, reps=5, seed=4)
+    one = df[df["object.side"] == 0.06].drop(columns=["object.side"])
+    d1 = tmp_path / "one"
+    d1.mkdir()
+    one.to_csv(d1 / "runs.csv", index=False)
+    (d1 / "campaign.json").write_text(json.dumps({"name": "one", "factors": ["object.friction"]}))
+    analyze(d1)
+    pw = pd.read_csv(d1 / "analysis" / "pairwise.csv")
+    ref = pairwise_tukeyhsd(one["R"].to_numpy(), one["object.friction"].astype(str).to_numpy(), alpha=0.05)
+    assert np.allclose(pw["mean_difference"], ref.meandiffs, rtol=1e-9)
+    assert np.allclose(pw["p_adjusted"], ref.pvalues, atol=1e-3)
+    assert np.allclose(pw[["ci_lower", "ci_upper"]].to_numpy(), ref.confint, rtol=1e-6)
+    analyze(tmp_path)
+    two = pd.read_csv(tmp_path / "analysis" / "pairwise.csv")
+    side = two[two["factor"] == "object.side"].iloc[0]
+    oneway = pairwise_tukeyhsd(df["R"].to_numpy(), df["object.side"].astype(str).to_numpy(), alpha=0.05)
+    assert side["ci_upper"] - side["ci_lower"] < 0.5 * float(np.diff(oneway.confint[0])[0])
