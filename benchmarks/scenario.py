@@ -74,9 +74,11 @@ class SimReader:
         self.tray_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
         self.foot_sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in ("fl", "fr", "bl", "br")]
         self.trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
-        world = {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
-        self.world_set = world
-        self.wall = set(sc.wall_geoms.tolist())
+        self._is_world = m.geom_bodyid == 0
+        self._is_wall = np.zeros(m.ngeom, dtype=bool)
+        self._is_wall[sc.wall_geoms] = True
+        self._foot_of = np.full(m.ngeom, -1)
+        self._foot_of[sc.foot_geoms] = np.arange(4)
         self._f6 = np.zeros(6)
         self.quat = np.zeros(4)
 
@@ -89,19 +91,16 @@ class SimReader:
         within 45 degrees of vertical: bumping into a block's side is not a touchdown), and whether
         anything of the robot or the object touches the wall."""
         d = self.scene.data
-        feet = self.scene.foot_geoms
         touch = np.zeros(4, dtype=bool)
-        wall = False
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = c.geom1, c.geom2
-            if g1 in self.wall or g2 in self.wall:
-                wall = True
-            if abs(c.frame[2]) < 0.7:
-                continue
-            for k in range(4):
-                if (g1 == feet[k] and g2 in self.world_set) or (g2 == feet[k] and g1 in self.world_set):
-                    touch[k] = True
+        if d.ncon == 0:
+            return touch, False
+        con = d.contact
+        g1, g2 = con.geom1, con.geom2
+        wall = bool(np.any(self._is_wall[g1] | self._is_wall[g2]))
+        upright = np.abs(con.frame[:, 2]) >= 0.7
+        f1, f2 = self._foot_of[g1], self._foot_of[g2]
+        touch[f1[upright & (f1 >= 0) & self._is_world[g2]]] = True
+        touch[f2[upright & (f2 >= 0) & self._is_world[g1]]] = True
         return touch, wall
 
     def tray_contacts(self, R_tray: np.ndarray, p_tray: np.ndarray, p_obj: np.ndarray, forces, points, wrench) -> int:
@@ -109,26 +108,35 @@ class SimReader:
         sc, m, d = self.scene, self.scene.model, self.scene.data
         forces[:] = 0.0
         points[:] = 0.0
-        k = 0
-        f_tot, t_tot = np.zeros(3), np.zeros(3)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            pair = {c.geom1, c.geom2}
-            if pair != {sc.tray_geom, sc.object_geom}:
-                continue
+        wrench[:] = 0.0
+        if d.ncon == 0:
+            return 0
+        con = d.contact
+        g1, g2 = con.geom1, con.geom2
+        idx = np.flatnonzero(((g1 == sc.tray_geom) & (g2 == sc.object_geom)) | ((g1 == sc.object_geom) & (g2 == sc.tray_geom)))
+        k = idx.size
+        if k == 0:
+            return 0
+        f = np.empty((k, 3))
+        for j, i in enumerate(idx):
             mujoco.mj_contactForce(m, d, i, self._f6)
-            frame = c.frame.reshape(3, 3)
-            f_world = frame.T @ self._f6[:3]
-            if c.geom1 == sc.object_geom:  # MuJoCo's force acts on geom2 along the normal (geom1 -> geom2)
-                f_world = -f_world
-            f_tot += f_world
-            t_tot += np.cross(c.pos - p_obj, f_world)
-            if k < MAX_TRAY_CONTACTS:
-                forces[k] = R_tray.T @ f_world
-                points[k] = R_tray.T @ (c.pos - p_tray)
-            k += 1
-        wrench[:3] = R_tray.T @ f_tot
-        wrench[3:] = R_tray.T @ t_tot
+            f[j] = self._f6[:3]
+        # contact frame rows are (normal, tangent1, tangent2): f_world = frame^T f_contact; MuJoCo's
+        # force acts on geom2 along the normal (geom1 -> geom2), so flip it when the object is geom1
+        f_world = np.einsum("kji,kj->ki", con.frame[idx].reshape(-1, 3, 3), f)
+        f_world[g1[idx] == sc.object_geom] *= -1.0
+        pos = con.pos[idx]
+        n = min(k, MAX_TRAY_CONTACTS)
+        forces[:n] = f_world[:n] @ R_tray
+        points[:n] = (pos[:n] - p_tray) @ R_tray
+        wrench[:3] = f_world.sum(axis=0) @ R_tray
+        r = pos - p_obj
+        torque = np.array([  # sum of r x f (numpy's cross costs more than the rest of this function)
+            (r[:, 1] * f_world[:, 2] - r[:, 2] * f_world[:, 1]).sum(),
+            (r[:, 2] * f_world[:, 0] - r[:, 0] * f_world[:, 2]).sum(),
+            (r[:, 0] * f_world[:, 1] - r[:, 1] * f_world[:, 0]).sum(),
+        ])
+        wrench[3:] = torque @ R_tray
         return k
 
 

@@ -1,14 +1,15 @@
 """Controller tick latency per solver and stage, with the raw solver time on the same matrices.
 
     python -m benchmarks.tick_latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand]
-                                      [--terms numeric,symbolic] [--codegen jit,vm] [--fresh-cache]
-                                      [--markdown FILE]
+                                      [--terms numeric,symbolic] [--codegen jit,vm] [--presolve fixed,none]
+                                      [--fresh-cache] [--markdown FILE]
 
 For every solver, robot-terms backend (``controller.terms``: Pinocchio numerically, or the symbolic
-CasADi terms) and evaluation mode (JIT-compiled or CasADi's VM) it runs the closed loop for the given
+CasADi terms), evaluation mode (JIT-compiled or CasADi's VM) and presolve (``controller.presolve``:
+fixed variables substituted, or none) it runs the closed loop for the given
 simulated time per scene, side by side in one process, and reports median / p99 / max of each
 stage: robot terms (Pinocchio or the compiled terms function, and the observer),
-QP build (parameters and the compiled CasADi function), solve (the adapter, conversions included),
+QP build (parameters and the compiled CasADi function), solve (presolve and adapter, conversions included),
 output (torques and forces) and the whole tick (from reading the state to writing the actuator
 command). "raw" is the backend's own solve time on the same QPs (what the library reports, or the
 time around its bare call), so tick / raw is the toolkit's overhead factor, measured in one run.
@@ -31,7 +32,8 @@ from .scenario import run_episode
 STAGES = ("terms", "build", "solve", "output", "tick")
 
 
-def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms: str = "numeric") -> dict:
+def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms: str = "numeric",
+            presolve: str = "fixed") -> dict:
     """Closed-loop stage timings (us) and the raw backend solve times of one solver on one scene."""
     import wbc.controller as C
 
@@ -47,7 +49,8 @@ def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms
     C.WholeBodyController.step = step
     try:
         cfg = load_config(None, [f"scenario.name={scene}", f"scenario.duration={seconds}", f"controller.solver={solver}",
-                                 f"controller.codegen={codegen}", f"controller.terms={terms}", "controller.on_failure=hold"])
+                                 f"controller.codegen={codegen}", f"controller.terms={terms}", f"controller.presolve={presolve}",
+                                 "controller.on_failure=hold"])
         s = run_episode(cfg, keep_log=True)
     finally:
         C.WholeBodyController.step = original
@@ -75,25 +78,26 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per solver and scene")
     ap.add_argument("--codegen", default="jit", help="comma-separated evaluation modes: jit, vm")
     ap.add_argument("--terms", default="numeric", help="comma-separated robot-term backends: numeric, symbolic")
+    ap.add_argument("--presolve", default="fixed", help="comma-separated presolve modes: fixed, none")
     ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
     ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
     args = ap.parse_args(argv)
     solvers = [s for s in args.solvers.split(",") if s] or list(usable_solvers())
     if args.fresh_cache:
         os.environ["LEGGED_WAITER_CACHE"] = tempfile.mkdtemp(prefix="waiter-cache-")
-    header = ("| scene | solver | robot terms | codegen | terms | build | solve | output | tick | raw solve"
+    header = ("| scene | solver | robot terms | codegen | presolve | terms | build | solve | output | tick | raw solve"
               " | tick / raw (median) | realtime x | compile s |")
-    lines = [header, "|" + "---|" * 13]
+    lines = [header, "|" + "---|" * 14]
     print("stage times in microseconds: median / p99 / max", file=sys.stderr)
     print(header)
     print(lines[1])
-    combos = [(solver, terms, codegen) for solver in solvers for terms in args.terms.split(",")
-              for codegen in args.codegen.split(",")]
+    combos = [(solver, terms, codegen, pre) for solver in solvers for terms in args.terms.split(",")
+              for codegen in args.codegen.split(",") for pre in args.presolve.split(",")]
     for scene in args.scenes.split(","):
-        for solver, terms, codegen in combos:
-            r = measure(solver, scene, args.seconds, codegen, terms)
+        for solver, terms, codegen, pre in combos:
+            r = measure(solver, scene, args.seconds, codegen, terms, pre)
             ratio = np.median(r["tick"]) / np.median(r["raw"]) if r["raw"].size else float("nan")
-            row = (f"| {scene} | {solver} | {terms} | {codegen} | " + " | ".join(_fmt(r[s]) for s in STAGES)
+            row = (f"| {scene} | {solver} | {terms} | {codegen} | {pre} | " + " | ".join(_fmt(r[s]) for s in STAGES)
                    + f" | {_fmt(r['raw'])} | {ratio:.2f} | {r['realtime_factor']:.2f} | {r['compile_s']:.1f} |")
             if r["status"] not in ("success", "timeout"):  # a short walk ends before the goal
                 row += f" ({r['status']})"

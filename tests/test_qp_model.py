@@ -115,5 +115,7 @@ def test_bad_names_and_combinations():
         ControllerConfig(cone="round").validate()
     with pytest.raises(UnknownNameError, match="controller.object_task"):
         ControllerConfig(object_task="magic").validate()
+    with pytest.raises(UnknownNameError, match="controller.presolve 'all'.*'fixed'.*'none'"):
+        ControllerConfig(presolve="all").validate()
     with pytest.raises(ParameterError, match="controller.ground_friction"):
         ControllerConfig(ground_friction=0).validate()

@@ -102,3 +102,46 @@ def test_realised_forces_satisfy_their_cone(cone, edges):
         assert np.all(inside_polyhedral(g, mu_g, cone, edges, tol=1e-6))
     if cone == "inner":  # inscribed: inside the true cone too
         assert np.all(inside_cone(f, mu, tol=1e-6))
+
+
+@pytest.mark.parametrize("mode", list(MODES))
+def test_fixed_variable_presolve_keeps_the_optimum(mode_qps, mode):
+    """wbc.presolve drops the variables pinned by their bounds (stance slacks, swing forces, and here
+    three joint-limit slacks pinned away from zero, which shifts the right-hand sides); the expanded
+    solution of the smaller QP is the full QP's optimum (same objective, feasible, the fixed values kept)."""
+    from wbc.presolve import FixedVariables
+
+    _, qp, _ = mode_qps[mode]
+    qp = qp.copy()
+    pinned = np.flatnonzero(np.isinf(qp.lbz) & np.isinf(qp.ubz))[-3:]  # s_q: free slacks
+    qp.lbz[pinned] = qp.ubz[pinned] = 0.01
+    fixed = np.flatnonzero(qp.lbz == qp.ubz)
+    assert fixed.size >= 15
+    pre = FixedVariables()
+    small = pre.reduce(qp)
+    assert small.n == qp.n - fixed.size
+    for name in ("daqp", "quadprog", "piqp", "clarabel"):
+        if name not in usable_solvers():
+            continue
+        full = make_solver(name).solve(qp)
+        sol = make_solver(name).solve(small)
+        assert full.success and sol.success, name
+        x = pre.expand(sol.x)
+        assert np.array_equal(x[fixed], qp.lbz[fixed]), name
+        assert qp.relative_residual(x) < REL_TOL, name
+        assert qp.objective(x) == pytest.approx(qp.objective(full.x), rel=OBJECTIVE_RTOL, abs=1e-6), name
+        if name == "daqp":  # an exact active-set solve; with cond(H) ~ 1e10 interior-point answers
+            # agree in the objective, not to 1e-4 in every variable
+            assert np.max(np.abs(x - full.x)) < 1e-4 * (1.0 + np.max(np.abs(full.x)))
+
+
+def test_controller_torques_do_not_depend_on_the_presolve():
+    """The same state and references, a swing mode: torques with and without the presolve agree."""
+    taus = []
+    for presolve in ("fixed", "none"):
+        ctrl, scene, q, v, refs = controller_at_start(ControllerConfig(codegen="vm", presolve=presolve))
+        refs.foot_pos[[0, 3]] += [0.0, -0.02, 0.03]
+        out = ctrl.step(q, v, refs, ctrl.contact_state([False, True, True, False]))
+        assert out.success
+        taus.append(out.tau.copy())
+    assert np.allclose(taus[0], taus[1], rtol=1e-5, atol=1e-4 * np.max(np.abs(taus[1])))

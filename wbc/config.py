@@ -12,6 +12,7 @@ from .tasks.object_task import OBJECT_TASKS
 
 FAILURE_POLICIES = ("hold", "fallback")
 TERMS = ("auto", "numeric", "symbolic")
+PRESOLVE = ("fixed", "none")
 
 
 @dataclass
@@ -41,6 +42,10 @@ class ControllerConfig:
     like the QP function; see wbc.robot_terms_symbolic). ``auto`` takes the faster one as measured by
     benchmarks/tick_latency.py (results/tick_latency.md): symbolic when the functions are compiled
     (codegen jit, or auto with a C compiler), numeric under CasADi's VM, where Pinocchio is faster."""
+    presolve: str = "fixed"
+    """``fixed``: the variables pinned by their bounds in this contact mode (stance-foot slacks, swing-foot
+    forces) are substituted before the solve (wbc.presolve; same optimum, about half of DAQP's time,
+    benchmarks/qp_reduction.py); ``none``: every solver gets the full QP."""
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
     ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior
@@ -82,6 +87,8 @@ class ControllerConfig:
             raise UnknownNameError("controller.codegen", self.codegen, MODES)
         if self.terms not in TERMS:
             raise UnknownNameError("controller.terms", self.terms, TERMS)
+        if self.presolve not in PRESOLVE:
+            raise UnknownNameError("controller.presolve", self.presolve, PRESOLVE)
         if self.on_failure not in FAILURE_POLICIES:
             raise UnknownNameError("controller.on_failure", self.on_failure, FAILURE_POLICIES)
         for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon"):

@@ -15,11 +15,12 @@ from .cones import columns_per_contact
 from .config import ControllerConfig
 from .observer import MomentumObserver
 from .params import Params
+from .presolve import FixedVariables
 from .qp_builder import QPBuilder, VariableLayout
 from .references import ContactState, References
 from .robot_terms import RobotTerms
 from .robot_terms_symbolic import SymbolicRobotTerms, resolve_terms
-from .solvers import SOC_SOLVERS, QPData, Solution, make_solver
+from .solvers import SOC_SOLVERS, QPData, Solution, SolverAdapter, make_solver
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
@@ -74,6 +75,7 @@ class WholeBodyController:
         self.solver = make_solver(cfg.solver, soc=exact)
         names = [n.strip() for n in cfg.fallback_solver.split(",") if n.strip()] if cfg.on_failure == "fallback" else []
         self.fallback = [make_solver(n, soc=exact) for n in names if not (exact and n not in SOC_SOLVERS)]
+        self.presolve = FixedVariables() if cfg.presolve == "fixed" else None
         self.terms_mode = resolve_terms(cfg.terms, cfg.codegen)
         self.terms = (SymbolicRobotTerms(robot, self.obj.side, cfg.codegen) if self.terms_mode == "symbolic"
                       else RobotTerms(robot, self.obj.side))
@@ -141,14 +143,13 @@ class WholeBodyController:
                 task.update(ctx, self.params)
         self.compiled()
         t2 = time.perf_counter()
-        sol = self.solver.solve(self.qp, self._x)
-        tol = self.config.residual_tol * self.qp.scale()
-        ok = sol.success and sol.primal_residual <= tol
+        sol = self._solve(self.solver, self._x)
+        ok = self._accepted(sol)
         if not ok and self.fallback:
             self.fallbacks += 1
             for backup in self.fallback:
-                sol = backup.solve(self.qp, None)
-                ok = sol.success and sol.primal_residual <= tol
+                sol = self._solve(backup, None)
+                ok = self._accepted(sol)
                 if ok:
                     break
         t3 = time.perf_counter()
@@ -171,6 +172,26 @@ class WholeBodyController:
             self.tau, status, ok, self._tray, self._ground, sol,
             {"terms": t1 - t0, "build": t2 - t1, "solve": t3 - t2, "output": t4 - t3},
         )
+
+    def _solve(self, solver: SolverAdapter, x0: np.ndarray | None) -> Solution:
+        """Solve this tick's QP with ``solver``, its fixed variables substituted first unless the
+        presolve is off or the adapter needs one QP size (its solution and residual are then those of
+        the full QP: the reduced QP's rows are the full rows at the fixed values)."""
+        pre = self.presolve
+        if pre is None or solver.fixed_size:
+            return solver.solve(self.qp, x0)
+        sol = solver.solve(pre.reduce(self.qp), pre.restrict(x0))
+        if sol.x is not None:
+            sol.x = pre.expand(sol.x)
+        return sol
+
+    def _accepted(self, sol: Solution) -> bool:
+        """A successful solve whose constraint violation is within ``residual_tol`` of the QP's scale
+        (>= 1, so a residual within ``residual_tol`` itself passes without computing the scale)."""
+        if not sol.success:
+            return False
+        tol = self.config.residual_tol
+        return sol.primal_residual <= tol or sol.primal_residual <= tol * self.qp.scale()
 
     def _write_references(self, r: References, contact: ContactState) -> None:
         """Copy the planners' references and the contact mode into their parameter blocks."""

@@ -31,6 +31,8 @@ class MomentumObserver:
         self._zero = np.zeros(model.nv)
         self._eye = np.eye(model.nv)
         self._swing = np.zeros((4, 3))
+        self._M = np.zeros((model.nv, model.nv))
+        self._lower = np.tril_indices(model.nv, -1)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Advance to the state (q, v): integrate the previous tick's terms and recompute r.
@@ -66,7 +68,10 @@ class MomentumObserver:
         out[:] = 0.0
         if stance.all():
             return out
-        M = np.triu(M) + np.triu(M, 1).T
+        Mf = self._M
+        Mf[:] = M
+        Mf[self._lower] = M.T[self._lower]  # the upper triangle mirrored
+        M = Mf
         rows_st = np.repeat(stance, 3)
         f_sw = np.linalg.solve(J_feet @ J_feet.T, J_feet @ self.r)[~rows_st]
         J_st, J_sw = J_feet[rows_st], J_feet[~rows_st]

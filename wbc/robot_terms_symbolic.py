@@ -46,7 +46,7 @@ def available_backend() -> str:
     """The symbolic library used: ``pinocchio.casadi`` when importable, else ``adam``."""
     if _has_pinocchio_casadi():
         return "pinocchio.casadi"
-    if importlib.util.find_spec("adam") is None:
+    if not _has_library():
         raise ImportError("controller.terms = 'symbolic' needs pinocchio.casadi or adam-robotics[casadi] "
                           "(pip install 'adam-robotics[casadi]')")
     return "adam"
@@ -57,8 +57,11 @@ def resolve_terms(terms: str, codegen: str) -> str:
     if terms != "auto":
         return terms
     compiled = codegen == "jit" or (codegen == "auto" and c_compiler() is not None)
-    has_library = importlib.util.find_spec("adam") is not None or _has_pinocchio_casadi()
-    return "symbolic" if compiled and has_library else "numeric"
+    return "symbolic" if compiled and _has_library() else "numeric"
+
+
+def _has_library() -> bool:
+    return _has_pinocchio_casadi() or importlib.util.find_spec("adam") is not None
 
 
 def _has_pinocchio_casadi() -> bool:
@@ -77,12 +80,17 @@ def _skew(r: ca.SX | np.ndarray) -> ca.SX:
     return ca.vertcat(ca.horzcat(0, -r[2], r[1]), ca.horzcat(r[2], 0, -r[0]), ca.horzcat(-r[1], r[0], 0))
 
 
+def base_rotation(q: ca.SX) -> ca.SX:
+    """The base rotation matrix of Pinocchio's q (quaternion stored as x, y, z, w in q[3:7])."""
+    return quat_wxyz_to_matrix(ca.vertcat(q[6], q[3], q[4], q[5]))
+
+
 def adam_state(q: ca.SX, v: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """Pinocchio (q, v) -> adam's (base transform w_H_B, joint positions, base velocity, joint velocities).
 
     Pinocchio stores the base quaternion as (x, y, z, w); the base velocity is body-fixed in both.
     """
-    R = quat_wxyz_to_matrix(ca.vertcat(q[6], q[3], q[4], q[5]))
+    R = base_rotation(q)
     H = ca.vertcat(ca.horzcat(R, q[:3]), ca.horzcat(0, 0, 0, 1))
     return H, q[7:], v[:6], v[6:]
 
@@ -197,7 +205,7 @@ def build_terms_function(robot: Robot, object_side: float, backend: str | None =
     robot.add_object_frame(object_side)
     q, v = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv)
     blocks = (_pinocchio_casadi_blocks if backend == "pinocchio.casadi" else _adam_blocks)(robot, q, v)
-    R_base = quat_wxyz_to_matrix(ca.vertcat(q[6], q[3], q[4], q[5]))
+    R_base = base_rotation(q)
     blocks.update(R_base=R_base, omega_base=ca.mtimes(R_base, v[3:6]), q_j=q[7:], v_j=v[6:])
     terms = ca.vertcat(*[ca.vec(ca.SX(blocks[name])) for name in TERM_BLOCKS])
     return ca.Function("robot_terms", [q, v], [ca.cse(terms)], ["q", "v"], ["terms"]), backend

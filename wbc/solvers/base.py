@@ -37,22 +37,25 @@ class QPData:
 
     def primal_residual(self, x: np.ndarray) -> float:
         """Largest violation of any constraint at x (inf norm), cones included."""
-        r = [0.0]
+        r = max(0.0, float((self.lbz - x).max(initial=0.0)), float((x - self.ubz).max(initial=0.0)))
         if self.b_eq.size:
-            r.append(np.max(np.abs(self.A_eq @ x - self.b_eq)))
+            r = max(r, float(np.abs(self.A_eq @ x - self.b_eq).max()))
         if self.l_in.size:
             a = self.A_in @ x
-            r.append(np.max(np.maximum(self.l_in - a, a - self.u_in)))
-        r.append(np.max(np.maximum(self.lbz - x, x - self.ubz)))
+            r = max(r, float((self.l_in - a).max()), float((a - self.u_in).max()))
         if self.b_soc.size:
             s = (self.A_soc @ x - self.b_soc).reshape(-1, 3)
-            r.append(np.max(np.linalg.norm(s[:, 1:], axis=1) - s[:, 0]))
-        return float(max(r))
+            r = max(r, float((np.sqrt(s[:, 1] ** 2 + s[:, 2] ** 2) - s[:, 0]).max()))
+        return r
 
     def scale(self) -> float:
         """1 + the largest finite right-hand side or bound: the unit of the relative residual."""
-        parts = [np.abs(a[np.isfinite(a)]) for a in (self.b_eq, self.l_in, self.u_in, self.lbz, self.ubz, self.b_soc)]
-        return 1.0 + float(max((p.max() for p in parts if p.size), default=0.0))
+        m = 0.0
+        for a in (self.b_eq, self.l_in, self.u_in, self.lbz, self.ubz, self.b_soc):
+            if a.size:
+                b = np.abs(a)
+                m = max(m, float(b.max(where=b < np.inf, initial=0.0)))
+        return 1.0 + m
 
     def relative_residual(self, x: np.ndarray) -> float:
         """:meth:`primal_residual` divided by :meth:`scale`."""
@@ -82,6 +85,8 @@ class SolverAdapter(ABC):
     name: str = ""
     supports_soc: bool = False
     supports_warm_start: bool = False
+    fixed_size: bool = False
+    """True when the adapter is built for one QP size (it then gets the QP with every variable)."""
 
     @abstractmethod
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution: ...

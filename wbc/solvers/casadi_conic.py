@@ -32,7 +32,10 @@ NOISY = {"qpoases", "highs"}  # print banners from C
 
 
 class CasadiConicAdapter(SolverAdapter):
-    """Stacks [A_eq; A_in] with lba/uba; bounds go in lbx/ubx."""
+    """Stacks [A_eq; A_in] with lba/uba; bounds go in lbx/ubx. The conic is built for one dense
+    sparsity, so this adapter gets the full QP (no fixed-variable presolve)."""
+
+    fixed_size = True
 
     def __init__(self, plugin: str) -> None:
         self.name = f"casadi:{plugin}"

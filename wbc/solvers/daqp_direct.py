@@ -31,6 +31,7 @@ class DaqpAdapter(SolverAdapter):
         self.bl = np.zeros(n + me + mi)
         self.sense = np.zeros(n + me + mi, dtype=c_int)
         self.sense[n : n + me] = EQUALITY
+        self._fixed = np.zeros(n, dtype=bool)
 
     def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
         n, me, mi = qp.n, qp.b_eq.size, qp.l_in.size
@@ -44,7 +45,9 @@ class DaqpAdapter(SolverAdapter):
         bu[n + me :], bl[n + me :] = qp.u_in, qp.l_in
         np.clip(bu, -DAQP_INF, DAQP_INF, out=bu)
         np.clip(bl, -DAQP_INF, DAQP_INF, out=bl)
-        self.sense[:n] = np.where(qp.lbz == qp.ubz, EQUALITY, 0)
+        np.equal(qp.lbz, qp.ubz, out=self._fixed)
+        self.sense[:n] = self._fixed
+        self.sense[:n] *= EQUALITY
         t0 = time.perf_counter()
         try:
             x, _, flag, info = daqp.solve(qp.H, qp.g, A, bu, bl, self.sense)
