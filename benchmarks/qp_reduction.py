@@ -154,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         sizes = ", ".join(f"{n} / {m}" for n, m in r["sizes"])
         lines.append(f"| {r['form']} | {sizes} | {med(r['reduce'])} | {med(r['solve'])} | {med(r['total'])} | "
                      f"{r['cond']:.1e} | {r['err']:.1e} | {r['viol']:.1e} |")
-    head = (f"{len(qps)} QPs of the {args.scene} scene ({args.seconds:g} s, every {args.every}th tick); "
+    head = (f"{len(qps)} QPs of the {args.scene} scene ({args.seconds:g} s, one tick in {args.every}); "
             "times median / p99 in microseconds")
     print(head)
     print("\n".join(lines))

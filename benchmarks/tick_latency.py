@@ -2,7 +2,7 @@
 
     python -m benchmarks.tick_latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand]
                                       [--terms numeric,symbolic] [--codegen jit,vm] [--presolve fixed,none]
-                                      [--fresh-cache] [--markdown FILE]
+                                      [--repeat N] [--fresh-cache] [--markdown FILE]
 
 For every solver, robot-terms backend (``controller.terms``: Pinocchio numerically, or the symbolic
 CasADi terms), evaluation mode (JIT-compiled or CasADi's VM) and presolve (``controller.presolve``:
@@ -14,7 +14,9 @@ output (torques and forces) and the whole tick (from reading the state to writin
 command). "raw" is the backend's own solve time on the same QPs (what the library reports, or the
 time around its bare call), so tick / raw is the toolkit's overhead factor, measured in one run.
 "compile" is the time to build the compiled functions at start (QP + terms; with ``--fresh-cache``
-an empty compile cache, i.e. a first start).
+an empty compile cache, i.e. a first start). With ``--repeat N`` every row runs N times, the rows
+interleaved (this machine's speed drifts by tens of percent over minutes; interleaving spreads the
+drift over all rows), the ticks pooled; "tick median per repeat" shows the spread between repeats.
 """
 
 from __future__ import annotations
@@ -79,6 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--codegen", default="jit", help="comma-separated evaluation modes: jit, vm")
     ap.add_argument("--terms", default="numeric", help="comma-separated robot-term backends: numeric, symbolic")
     ap.add_argument("--presolve", default="fixed", help="comma-separated presolve modes: fixed, none")
+    ap.add_argument("--repeat", type=int, default=1, help="interleaved repetitions of every row, pooled")
     ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
     ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
     args = ap.parse_args(argv)
@@ -86,27 +89,33 @@ def main(argv: list[str] | None = None) -> int:
     if args.fresh_cache:
         os.environ["LEGGED_WAITER_CACHE"] = tempfile.mkdtemp(prefix="waiter-cache-")
     header = ("| scene | solver | robot terms | codegen | presolve | terms | build | solve | output | tick | raw solve"
-              " | tick / raw (median) | realtime x | compile s |")
-    lines = [header, "|" + "---|" * 14]
+              " | tick / raw (median) | tick median per repeat | realtime x | compile s |")
+    lines = [header, "|" + "---|" * 15]
     print("stage times in microseconds: median / p99 / max", file=sys.stderr)
-    print(header)
-    print(lines[1])
-    combos = [(solver, terms, codegen, pre) for solver in solvers for terms in args.terms.split(",")
-              for codegen in args.codegen.split(",") for pre in args.presolve.split(",")]
-    for scene in args.scenes.split(","):
-        for solver, terms, codegen, pre in combos:
-            r = measure(solver, scene, args.seconds, codegen, terms, pre)
-            ratio = np.median(r["tick"]) / np.median(r["raw"]) if r["raw"].size else float("nan")
-            row = (f"| {scene} | {solver} | {terms} | {codegen} | {pre} | " + " | ".join(_fmt(r[s]) for s in STAGES)
-                   + f" | {_fmt(r['raw'])} | {ratio:.2f} | {r['realtime_factor']:.2f} | {r['compile_s']:.1f} |")
-            if r["status"] not in ("success", "timeout"):  # a short walk ends before the goal
-                row += f" ({r['status']})"
-            lines.append(row)
-            print(row, flush=True)
+    combos = [(scene, solver, terms, codegen, pre) for scene in args.scenes.split(",") for solver in solvers
+              for terms in args.terms.split(",") for codegen in args.codegen.split(",") for pre in args.presolve.split(",")]
+    runs: dict[tuple, list[dict]] = {c: [] for c in combos}
+    for rep in range(args.repeat):  # interleaved, so a drift of the machine's speed hits every row alike
+        for c in combos:
+            runs[c].append(measure(c[1], c[0], args.seconds, c[3], c[2], c[4]))
+            print(f"repeat {rep + 1}/{args.repeat}: {' '.join(c)} done", file=sys.stderr, flush=True)
+    for c, rs in runs.items():
+        r = {k: np.concatenate([x[k] for x in rs]) for k in (*STAGES, "raw")}
+        ratio = np.median(r["tick"]) / np.median(r["raw"]) if r["raw"].size else float("nan")
+        per_rep = [np.median(x["tick"]) for x in rs]
+        rtf = np.median([x["realtime_factor"] for x in rs])
+        row = (f"| {' | '.join(c)} | " + " | ".join(_fmt(r[s]) for s in STAGES)
+               + f" | {_fmt(r['raw'])} | {ratio:.2f} | {min(per_rep):.0f}-{max(per_rep):.0f} | {rtf:.2f}"
+               f" | {rs[0]['compile_s']:.1f} |")
+        bad = {x["status"] for x in rs} - {"success", "timeout"}  # a short walk ends before the goal
+        if bad:
+            row += f" ({', '.join(sorted(bad))})"
+        lines.append(row)
+    print("\n".join(lines))
     if args.markdown:
         with open(args.markdown, "w") as fh:
             fh.write("Stage times in microseconds (median / p99 / max), "
-                     f"{args.seconds:g} s of simulated time per row; command: python -m benchmarks.tick_latency "
+                     f"{args.seconds:g} s of simulated time per row and repetition ({args.repeat} interleaved, pooled); command: python -m benchmarks.tick_latency "
                      f"{' '.join(argv if argv is not None else sys.argv[1:])}\n\n")
             fh.write("\n".join(lines) + "\n")
     return 0

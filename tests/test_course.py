@@ -60,3 +60,30 @@ def test_simulator_tray_forces_push_and_agree_with_the_qp(default_course):
     assert (log["tray_forces_sim"][..., 2] >= -1e-9).all()
     assert (log["tray_wrench_sim"][:, 2] > 0).all()
     assert abs(s["R_sim"] - s["R"]) < 0.03 * s["R"]
+
+
+def test_simulator_tray_wrench_is_what_moves_the_object(default_course):
+    """Newton-Euler for the cube at every tick: the simulator's tray-on-object wrench (read from
+    MuJoCo's contacts, summed, moved to the object's CoM, logged in the tray frame) equals
+    m (a - g) and I w_dot (a homogeneous cube: I = m d^2 / 6 about every axis, so w x I w = 0),
+    with a and w_dot MuJoCo's own accelerations of the same step. Checks the contact reading's signs,
+    frames and sums, not only that forces exist."""
+    import mujoco
+
+    log, cfg = default_course["_log"], default_course["config"]["object"]
+    m, d = cfg["mass"], cfg["side"]
+    ticks = np.flatnonzero(log["tray_contacts_sim"] > 0)
+    assert ticks.size > 0.9 * log["t"].size  # the object rides on the tray nearly all the time
+    R = np.empty((ticks.size, 9))
+    for j, i in enumerate(ticks):
+        mujoco.mju_quat2Mat(R[j], log["tray_quat_wxyz"][i].astype(float))
+    R = R.reshape(-1, 3, 3)
+    force = np.einsum("kij,kj->ki", R, log["tray_wrench_sim"][ticks, :3])
+    torque = np.einsum("kij,kj->ki", R, log["tray_wrench_sim"][ticks, 3:])
+    acc = log["object_acc"][ticks].astype(float)
+    weight = m * 9.81
+    assert np.allclose(force, m * (acc[:, :3] - [0.0, 0.0, -9.81]), atol=1e-3 * weight, rtol=1e-3)
+    euler = np.isclose(torque, m * d**2 / 6.0 * acc[:, 3:], atol=1e-3 * weight * d, rtol=1e-3).all(axis=1)
+    # MuJoCo's iterative constraint solver can stop short of convergence at an impact; then its qacc and
+    # forces differ by its tolerance (one tick of the course, a 1e-4 N m torque)
+    assert euler.mean() > 0.999, np.flatnonzero(~euler)[:10]
