@@ -17,9 +17,10 @@ DAQP (the fastest backend here) in four equivalent forms, side by side in one pr
 The reduced QP is min 1/2 y' (T'HT) y + (T'(H t + g))' y with z = T y + t, its constraints mapped
 through the same T. Per form it prints the size (variables / general rows, equality rows included),
 median and p99 of the reduction (numpy, the part a controller adds) and of the DAQP adapter's call
-(wall time, the packing of DAQP's arrays and the residual check included), their sum, the median condition number of the Hessian DAQP factorises, and the largest
-difference of the recovered z from the full optimum (relative to 1 + |z|_inf) and the largest
-constraint violation of the recovered z on the full QP.
+(wall time, the packing of DAQP's arrays and the residual check included), their sum, the median
+condition number of the Hessian DAQP factorises, the largest difference of the recovered z from
+the full optimum (relative to 1 + |z|_inf) and the largest constraint violation of the recovered z
+on the full QP.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+
 import numpy as np
 
 from wbc.presolve import FixedVariables
@@ -42,15 +44,15 @@ def record_qps(scene: str, seconds: float, every: int) -> tuple[list[QPData], in
     import wbc.controller as C
 
     qps: list[QPData] = []
-    nv = [0]
+    nv, ticks = [0], [0]
     original = C.WholeBodyController.step
 
     def step(self, *args, **kwargs):
         out = original(self, *args, **kwargs)
         nv[0] = self.robot.nv
-        if len(qps) == 0 or self._ticks % every == 0:
+        if ticks[0] % every == 0:
             qps.append(self.qp.copy())
-        self._ticks = getattr(self, "_ticks", 0) + 1
+        ticks[0] += 1
         return out
 
     C.WholeBodyController.step = step
