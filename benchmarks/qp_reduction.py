@@ -9,12 +9,12 @@ DAQP (the fastest backend here) in four equivalent forms, side by side in one pr
 - ``fixed``: the fixed variables (lbz == ubz: stance-foot slacks gamma, swing-foot forces)
   substituted, so DAQP does not carry them as active bounds: ``wbc.presolve``, what the
   controller does by default (``controller.presolve = "fixed"``).
-- ``base+legs``: also the base and leg accelerations eliminated through the floating-base rows (9)
-  and the feet rows (10)/(14), a square block A_E: z_E = K y + k, K = -A_E^-1 A_F,
-  k = A_E^-1 (b_E - A_X z_X); the object rows stay equalities.
+- ``base+legs``: after the presolve, also the base and leg accelerations eliminated through the
+  floating-base rows (9) and the feet rows (10)/(14), a square block A_E: z_E = K y + k,
+  K = -A_E^-1 A_F, k = A_E^-1 b_E; the object rows stay equalities.
 - ``all v_dot``: every acceleration eliminated through every equality row (24 x 24).
 
-The reduced QP is min 1/2 y' (T'HT) y + (T'(H t + g))' y with z = T y + t, its constraints mapped
+The reduced QP is min 1/2 y' (T'HT) y + (T'(H t + g))' y with z = T y + t (t = [k; 0]), its constraints mapped
 through the same T. Per form it prints the size (variables / general rows, equality rows included),
 median and p99 of the reduction (numpy, the part a controller adds) and of the DAQP adapter's call
 (wall time, the packing of DAQP's arrays and the residual check included), their sum, the median
@@ -63,51 +63,49 @@ def record_qps(scene: str, seconds: float, every: int) -> tuple[list[QPData], in
     return qps, nv[0]
 
 
-def eliminate(qp: QPData, cols: np.ndarray, rows: np.ndarray) -> tuple[QPData, tuple]:
-    """The QP with z[cols] eliminated through the equality rows ``rows`` (a square block A_E) and
-    its fixed variables substituted; and the map back z = T y + t (as K, t, free indices, cols)."""
-    n = qp.n
-    fixed = qp.lbz == qp.ubz
-    fixed[cols] = False
-    free = ~fixed
-    free[cols] = False
-    F, X = np.flatnonzero(free), np.flatnonzero(fixed)
-    t = np.zeros(n)
-    t[X] = qp.lbz[X]
+def eliminate(qp: QPData, n: int, rows: np.ndarray) -> tuple[QPData, tuple[np.ndarray, np.ndarray]]:
+    """The QP with its first ``n`` variables eliminated through the equality rows ``rows`` (a square
+    block A_E): z_E = K y + k, and (K, k). ``qp`` has no fixed variables (``FixedVariables.reduce``
+    first; v_dot comes first in zeta and is never fixed, so it keeps its place)."""
+    E, F = slice(0, n), slice(n, qp.n)
     eq = qp.A_eq[rows]
-    S = np.linalg.solve(eq[:, cols], np.column_stack([eq[:, F], qp.b_eq[rows] - eq[:, X] @ t[X]]))
-    K, t[cols] = -S[:, :-1], S[:, -1]
+    S = np.linalg.solve(eq[:, E], np.column_stack([eq[:, F], qp.b_eq[rows]]))
+    K, k = -S[:, :-1], S[:, -1]
 
-    def mapped(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # C z = (C_E K + C_F) y + C t
-        return C[:, cols] @ K + C[:, F], C @ t
+    def mapped(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # C z = (C_E K + C_F) y + C_E k
+        return C[:, E] @ K + C[:, F], C[:, E] @ k
 
-    HT, _ = mapped(qp.H)
-    gz = qp.H @ t + qp.g
+    HT, Hk = mapped(qp.H)
+    gz = Hk + qp.g
     keep = np.setdiff1d(np.arange(qp.b_eq.size), rows)
     A_eq, c_eq = mapped(qp.A_eq[keep])
     A_in, c_in = mapped(qp.A_in)
-    reduced = QPData(K.T @ HT[cols] + HT[F], K.T @ gz[cols] + gz[F], A_eq, qp.b_eq[keep] - c_eq,
+    reduced = QPData(K.T @ HT[E] + HT[F], K.T @ gz[E] + gz[F], A_eq, qp.b_eq[keep] - c_eq,
                      A_in, qp.l_in - c_in, qp.u_in - c_in, qp.lbz[F], qp.ubz[F])
-    return reduced, (K, t, F, cols)
-
-
-def expand(y: np.ndarray, back: tuple) -> np.ndarray:
-    K, t, F, cols = back
-    z = t.copy()
-    z[F] = y
-    z[cols] += K @ y
-    return z
+    return reduced, (K, k)
 
 
 def compare(qps: list[QPData], nv: int, n_legs: int = 12) -> list[dict]:
     """Per form: sizes, reduction and DAQP times (us), cond(H), difference from the full optimum, violation."""
-    base_legs, all_vdot = np.arange(6 + n_legs), np.arange(nv)
     presolve = FixedVariables()
+    base_legs = np.arange(6 + n_legs)
+
+    def presolved_then(n: int, rows_of):
+        def reduce(qp: QPData):
+            small = presolve.reduce(qp)
+            assert np.array_equal(presolve.free[:nv], np.arange(nv)), "a v_dot variable is fixed"
+            return eliminate(small, n, rows_of(qp))
+        return reduce
+
+    def expanded(y: np.ndarray, back: tuple) -> np.ndarray:
+        K, k = back
+        return presolve.expand(np.concatenate([K @ y + k, y]))
+
     forms = {
         "full": (lambda qp: (qp, None), lambda y, b: y),
         "fixed (wbc.presolve)": (lambda qp: (presolve.reduce(qp), None), lambda y, b: presolve.expand(y)),
-        "base+legs": (lambda qp: eliminate(qp, base_legs, base_legs), expand),
-        "all v_dot": (lambda qp: eliminate(qp, all_vdot, np.arange(qp.b_eq.size)), expand),
+        "base+legs": (presolved_then(base_legs.size, lambda qp: base_legs), expanded),
+        "all v_dot": (presolved_then(nv, lambda qp: np.arange(qp.b_eq.size)), expanded),
     }
     daqp_adapter = DaqpAdapter()
     reference: list[np.ndarray] = []

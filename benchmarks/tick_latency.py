@@ -97,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     runs: dict[tuple, list[dict]] = {c: [] for c in combos}
     for rep in range(args.repeat):  # interleaved, so a drift of the machine's speed hits every row alike
         for c in combos:
-            runs[c].append(measure(c[1], c[0], args.seconds, c[3], c[2], c[4]))
+            scene, solver, terms, codegen, pre = c
+            runs[c].append(measure(solver, scene, args.seconds, codegen=codegen, terms=terms, presolve=pre))
             print(f"repeat {rep + 1}/{args.repeat}: {' '.join(c)} done", file=sys.stderr, flush=True)
     for c, rs in runs.items():
         r = {k: np.concatenate([x[k] for x in rs]) for k in (*STAGES, "raw")}
