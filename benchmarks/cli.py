@@ -1,13 +1,25 @@
-"""The ``waiter`` command line."""
+"""The ``waiter`` command line.
+
+Exit status: 0 success; 1 the episode did not succeed (``run``) or some runs of a campaign failed
+(``campaign``); 2 bad input (a config key, value, solver name, file or output path), with a one-line
+message naming it; 130 interrupted (Ctrl-C), after keeping what ran.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
+from pathlib import Path
 
-from robots.errors import WaiterError
+if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.environ.get("MUJOCO_GL")):
+    os.environ["MUJOCO_GL"] = "egl"  # MuJoCo reads it when first imported: before anything below imports it
+
+from robots.errors import WaiterError  # noqa: E402
+
+EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 def _jsonable(x):
@@ -20,114 +32,234 @@ def _jsonable(x):
     return x
 
 
+def output_file(path: str | None, option: str) -> Path | None:
+    """Check, before anything runs, that ``path`` can be written as a file: its directory exists (or
+    is created) and is writable, and the path is not a directory."""
+    if not path:
+        return None
+    p = Path(path)
+    if p.is_dir():
+        raise WaiterError(f"{option} {path!r} is a directory; expected a file path")
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WaiterError(f"{option} {path!r}: cannot create its directory ({exc.strerror})") from None
+    if not os.access(p.parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise WaiterError(f"{option} {path!r} is not writable")
+    return p
+
+
+def output_dir(path: str | None, option: str) -> Path | None:
+    """Check, before anything runs, that ``path`` is (or can be made) a writable directory."""
+    if not path:
+        return None
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise WaiterError(f"{option} {path!r} is a file; expected a directory")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WaiterError(f"{option} {path!r}: cannot create it ({exc.strerror})") from None
+    if not os.access(p, os.W_OK):
+        raise WaiterError(f"{option} {path!r} is not writable")
+    return p
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
 def cmd_solvers(args) -> int:
     from wbc.solvers import usable_solvers
 
     for name in usable_solvers():
         print(name)
-    return 0
+    return EXIT_OK
+
+
+def cmd_config(args) -> int:
+    from .config import load_config, to_toml
+
+    print(to_toml(load_config(args.config, args.set or [])), end="")
+    return EXIT_OK
 
 
 def cmd_run(args) -> int:
     from .config import load_config
-    from .scenario import run_episode
 
     cfg = load_config(args.config, args.set or [])
-    summary = run_episode(cfg, log_path=args.log, progress=not args.quiet, keep_log=bool(args.plots or args.video),
-                          video=args.video, view=args.view)
-    log = summary.pop("_log", None)
-    if args.plots and log is not None:
-        from .episode_plots import plot_episode
+    js, lg = output_file(args.json, "--json"), output_file(args.log, "--log")
+    video = output_file(args.video, "--video")
+    plots = output_dir(args.plots, "--plots")
+    if video is not None:
+        from .episode.video import check_rendering
 
-        for p in plot_episode(log, args.plots):
+        check_rendering()
+    from .episode import run_episode
+
+    summary = run_episode(cfg, log_path=str(lg) if lg else None, progress=not args.quiet, keep_log=bool(plots),
+                          video=str(video) if video else None, view=args.view)
+    if plots is not None and summary.log is not None:
+        from .episode.plots import plot_episode
+
+        for p in plot_episode(summary.log, plots):
             print(f"plot: {p}", file=sys.stderr)
     _print_summary(summary)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(_jsonable(summary), fh, indent=2)
-    return 0 if summary["success"] else 1
+    if lg is not None:
+        print(f"log: {lg}", file=sys.stderr)
+    if js is not None:
+        write_text_atomic(js, json.dumps(_jsonable(dict(summary)), indent=2))
+    if summary["status"] == "interrupted":
+        print("waiter: interrupted; the summary and log above cover the ticks that ran", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return EXIT_OK if summary["success"] else EXIT_FAILED
 
 
 def cmd_campaign(args) -> int:
-    from .campaign import load_campaign
-    from .executors import run_campaign
+    from .campaign import load_campaign, run_campaign
 
     camp = load_campaign(args.config, args.set or [])
-    out = args.out or f"runs/{camp.name}"
+    out = args.out or str(Path("runs") / camp.name)
+    output_dir(out, "--out")
     store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
-                         export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()))
+                         export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()),
+                         overwrite=args.overwrite, retry_failed=args.retry_failed)
     rows = store.rows(camp.runs())
-    ok = sum(bool(r.get("success")) for r in rows)
+    ok = sum(str(r.get("success")).lower() == "true" for r in rows)
     print(f"campaign {camp.name}: {len(rows)} runs in {store.dir / 'runs.csv'}, {ok} successful, {len(rows) - ok} failed")
     for r in rows:
-        if not r.get("success"):
+        if str(r.get("success")).lower() != "true":
             print(f"  run {r['run_index']} ({r['run_id']}): {r['status']} {r.get('error') or ''}".rstrip())
-    return 0
+    return EXIT_OK if ok == len(rows) else EXIT_FAILED
 
 
 def cmd_analyze(args) -> int:
-    from .analysis import analyze
+    from .campaign.analysis import analyze
 
     print(analyze(args.dir))
-    return 0
+    return EXIT_OK
 
 
 def cmd_plot(args) -> int:
-    from .campaign_plots import plot_campaign
+    from .campaign.plots import plot_campaign
 
-    for p in plot_campaign(args.dir):
+    paths, notes = plot_campaign(args.dir)
+    for p in paths:
         print(p)
-    return 0
+    for n in notes:
+        print(f"waiter: {n}", file=sys.stderr)
+    return EXIT_OK
 
 
 def cmd_export_c(args) -> int:
     from robots import Robot
-
     from wbc.controller import WholeBodyController
     from wbc.state_function import export_c
 
     from .config import load_config
 
-    cfg = load_config(args.config, [*(args.set or []), "controller.codegen=vm"])
-    ctrl = WholeBodyController(Robot(), cfg.controller, cfg.object_spec())
-    files = export_c(ctrl, args.out)
+    cfg = load_config(args.config, [*(args.set or []), "controller.codegen=vm", "controller.tick=staged"])
+    out = output_dir(args.out, "--out")
+    obj = cfg.object_spec()
+    ctrl = WholeBodyController(Robot(object_side=obj.side), cfg.controller, obj)
+    files = export_c(ctrl, out)
     for kind, path in files.items():
         print(f"{kind}: {path}")
     print(f"robot terms: {json.loads(files['layout'].read_text())['robot_terms']}")
     print(f"how to call it: {files['source'].parent / 'README.md'}")
-    return 0
+    return EXIT_OK
+
+
+def cmd_tool(args) -> int:
+    """The measurement tools: their own argument parsers, run as subcommands."""
+    import importlib
+
+    module = importlib.import_module(f"benchmarks.measure.{TOOLS[args.command][0]}")
+    return module.main(args.rest, prog=f"waiter {args.command}")
+
+
+TOOLS = {
+    "latency": ("tick_latency", "tick latency per stage and solver, against the solver's own time"),
+    "qp-reduction": ("qp_reduction", "does a smaller form of the QP solve faster? (recorded QPs, DAQP)"),
+    "hard-case": ("hard_case", "one case under several planners: tray tilt and force angles over time"),
+    "qpbenchmark": ("qpbench", "run qpbenchmark on QPs exported by a campaign (--export-qps)"),
+}
 
 
 def _print_summary(s: dict) -> None:
     c = s["config"]
+    ctrl = s.get("controller", {})
     print(f"scenario {c['scenario']['name']}  solver {c['controller']['solver']}  cone {c['controller']['cone']}"
           f" k={c['controller']['cone_edges']}  object m={c['object']['mass']} mu={c['object']['friction']} d={c['object']['side']}")
-    print(f"robot terms {s['terms']} ({s['terms_backend']})  codegen {s['codegen']}"
-          f"  compile {s['compile_s'] + s['terms_compile_s']:.1f} s")
+    print(f"robot terms {s['terms']} ({s['terms_backend']})  tick {ctrl.get('tick', '-')}  codegen {ctrl.get('codegen', '-')}"
+          f"  compile {s.get('compile_s', 0.0) + s['terms_compile_s']:.1f} s")
     print(f"status {s['status']}  sim {s['sim_time_s']:.2f} s  wall {s['wall_time_s']:.2f} s  realtime x{s['realtime_factor']:.2f}  setup {s['setup_s']:.1f} s")
-    print(f"R {s['R']:.4f}  R_sim {s['R_sim']:.4f}  T {s['T']:.4f} m  S {s['S']:.3f}  slip {s['slip_max_m'] * 1e3:.3f} mm"
-          f"  goal error {s['object_goal_error_m'] * 1e3:.1f} mm  QP failures {s['qp_failures']}  peak |q_dot| {s['peak_joint_speed']:.2f} rad/s")
+    if "R" in s:
+        print(f"R {s['R']:.4f}  R_sim {s['R_sim']:.4f}  T {s['T']:.4f} m  S {s['S']:.3f}  slip {s['slip_max_m'] * 1e3:.3f} mm"
+              f"  goal error {s['object_goal_error_m'] * 1e3:.1f} mm  QP failures {s['qp_failures']}  peak |q_dot| {s['peak_joint_speed']:.2f} rad/s")
     t, v = s["tick_us"], s["solve_us"]
     print(f"tick us: median {t['median']:.0f}  p99 {t['p99']:.0f}  max {t['max']:.0f}   solve us: median {v['median']:.0f}  p99 {v['p99']:.0f}")
 
 
+EXAMPLES = {
+    "run": ["waiter run", "waiter run --set controller.cone=exact --set controller.solver=clarabel --json out.json --log out.npz",
+            "waiter run runs/paper/configs/<id>.json        # reproduce a campaign run", "waiter run out.json   # a run's --json summary"],
+    "campaign": ["waiter campaign quick --jobs 2", "waiter campaign paper --jobs 2 --out results/paper",
+                 "waiter campaign quick --retry-failed --out runs/quick"],
+    "config": ["waiter config --set planner.name=ocp > my.toml && waiter run my.toml"],
+    "analyze": ["waiter analyze results/paper"],
+    "plot": ["waiter plot results/paper"],
+    "export-c": ["waiter export-c --out build/wbc_c"],
+}
+
+
+def _epilog(name: str) -> str:
+    return "examples:\n" + "\n".join(f"  {e}" for e in EXAMPLES.get(name, []))
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="waiter", description="Whole-body QP control of a legged waiter: run, benchmark, compare.")
+    from importlib import metadata
+
+    from .campaign.grid import CONFIG_DIR
+
+    shipped = ", ".join(sorted(f.stem for f in CONFIG_DIR.glob("*.toml") if f.stem != "perturbations"))
+    ap = argparse.ArgumentParser(prog="waiter", description="Whole-body QP control of a legged waiter: run, benchmark, compare.",
+                                 epilog="exit status: 0 success, 1 a run (or a campaign's run) failed, 2 bad input, 130 interrupted",
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    try:
+        version = metadata.version("legged-waiter")
+    except metadata.PackageNotFoundError:  # pragma: no cover - running from a checkout without installing
+        version = "unknown"
+    ap.add_argument("--version", action="version", version=f"waiter (legged-waiter) {version}")
     sub = ap.add_subparsers(dest="command", required=True)
-    s = sub.add_parser("solvers", help="print the usable QP solver names, one per line")
+    fmt = argparse.RawDescriptionHelpFormatter
+
+    def add(name: str, help_: str):
+        return sub.add_parser(name, help=help_, description=help_, epilog=_epilog(name), formatter_class=fmt)
+
+    s = add("solvers", "print the usable QP solver names, one per line")
     s.set_defaults(func=cmd_solvers)
-    r = sub.add_parser("run", help="run one episode and print its summary")
-    r.add_argument("config", nargs="?", help="TOML config file (defaults for every missing key)")
+    r = add("run", "run one episode and print its summary")
+    r.add_argument("config", nargs="?", help="config file: TOML, a stored run config (JSON) or a run's --json summary")
     r.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
     r.add_argument("--json", metavar="FILE", help="write the summary as JSON")
-    r.add_argument("--log", metavar="FILE", help="write the run log (.npz)")
+    r.add_argument("--log", metavar="FILE", help="write the run log (.npz, compressed) at exactly FILE")
     r.add_argument("--plots", metavar="DIR", help="write the episode's figures (PNG + SVG)")
-    r.add_argument("--video", metavar="FILE", help="render an MP4 offscreen (MUJOCO_GL=egl)")
-    r.add_argument("--view", action="store_true", help="open the MuJoCo viewer")
+    r.add_argument("--video", metavar="FILE", help="render an MP4 offscreen (needs the 'video' extra)")
+    r.add_argument("--view", action="store_true", help="open the MuJoCo viewer, paced to real time")
     r.add_argument("--quiet", action="store_true", help="no progress line")
     r.set_defaults(func=cmd_run)
-    c = sub.add_parser("campaign", help="run a campaign (a grid of runs) into DIR/runs.csv; resumable")
-    c.add_argument("config", help="campaign TOML file, or a shipped campaign: paper, solvers, cones, planners, quick")
+    g = add("config", "print the resolved config as TOML (every key; `waiter run` reads it back)")
+    g.add_argument("config", nargs="?", help="config file (TOML or JSON)")
+    g.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
+    g.set_defaults(func=cmd_config)
+    c = add("campaign", "run a campaign (a grid of runs) into DIR/runs.csv; resumable")
+    c.add_argument("config", help=f"campaign TOML file, or a shipped campaign: {shipped}")
     c.add_argument("--jobs", type=int, default=None, help="parallel runs (default: the number of cores)")
     c.add_argument("--executor", default="local", help="local (processes, default) | ray")
     c.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
@@ -135,29 +267,43 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a key in every run (repeatable)")
     c.add_argument("--export-qps", type=int, default=0, metavar="N", help="save N QPs per run (qpsolvers .npz) under DIR/qps/")
     c.add_argument("--reuse", action="append", metavar="DIR", help="copy finished runs with identical configs from another campaign directory (repeatable)")
+    c.add_argument("--retry-failed", action="store_true", help="redo the runs that did not finish (status error, crashed or timeout_wall)")
+    c.add_argument("--overwrite", action="store_true", help="let this campaign take over a directory that holds another one")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.set_defaults(func=cmd_campaign)
-    a = sub.add_parser("analyze", help="ANOVA, normality and pairwise tests of a campaign (Markdown + CSV)")
+    a = add("analyze", "ANOVA, normality and pairwise tests of a campaign (Markdown + CSV in DIR/analysis/)")
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
     a.set_defaults(func=cmd_analyze)
-    e = sub.add_parser("export-c", help="write the QP assembly (robot state -> QP data) as C sources into DIR")
-    e.add_argument("config", nargs="?", help="TOML config file (defaults for every missing key)")
+    p = add("plot", "the campaign's figures (PNG + SVG) in DIR/plots/")
+    p.add_argument("dir", help="campaign directory (holds runs.csv)")
+    p.set_defaults(func=cmd_plot)
+    e = add("export-c", "write the QP assembly (robot state -> QP data) as C sources into DIR")
+    e.add_argument("config", nargs="?", help="config file (TOML or JSON)")
     e.add_argument("--out", required=True, metavar="DIR", help="directory for the .c/.h files, layout and calling note")
     e.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
     e.set_defaults(func=cmd_export_c)
-    p = sub.add_parser("plot", help="the campaign's figures (PNG + SVG) in DIR/plots/")
-    p.add_argument("dir", help="campaign directory (holds runs.csv)")
-    p.set_defaults(func=cmd_plot)
+    for name, (_, help_) in TOOLS.items():
+        t = sub.add_parser(name, help=help_, description=f"{help_}; `waiter {name} --help` lists its options", add_help=False)
+        t.add_argument("rest", nargs=argparse.REMAINDER)
+        t.set_defaults(func=cmd_tool)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser()
+    if argv and argv[0] in TOOLS:  # a tool parses its own options (argparse would take them as ours)
+        args = argparse.Namespace(command=argv[0], rest=argv[1:], func=cmd_tool)
+    else:
+        args = parser.parse_args(argv)
     try:
         return args.func(args)
     except WaiterError as exc:
         print(f"waiter: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("waiter: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -1,8 +1,11 @@
-"""The run configuration: TOML sections with a default for every key, and ``--set`` overrides.
+"""The run configuration: TOML (or a stored JSON config) with a default for every key, and ``--set`` overrides.
 
-Sections: ``[scenario]``, ``[object]``, ``[controller]`` (:class:`wbc.config.ControllerConfig`),
-``[planner]``, ``[sim]``, ``[perturb]`` (:class:`benchmarks.perturb.PerturbConfig`). Unknown sections or keys and values of the wrong type raise
-:class:`ConfigError` naming the key, the value and what is allowed.
+Sections, each validated by the package that owns it: ``[scenario]``, ``[object]``, ``[sim]``
+(:mod:`benchmarks.episode.config`), ``[controller]`` (:class:`wbc.config.ControllerConfig`),
+``[planner]`` (:class:`planners.config.PlannerConfig`), ``[perturb]``
+(:class:`benchmarks.episode.perturb.PerturbConfig`). Unknown sections or keys, keys that moved,
+values of the wrong type and values out of range raise :class:`ConfigError` (or another
+:class:`~robots.errors.WaiterError`) naming the key, the value and what is allowed.
 """
 
 from __future__ import annotations
@@ -11,88 +14,36 @@ import copy
 import dataclasses
 import hashlib
 import json
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from robots.errors import ParameterError, UnknownNameError, WaiterError, require_positive
-from robots.scenes import SCENES, ObjectSpec
+from planners.config import PlannerConfig
+from robots.errors import ParameterError, WaiterError
 from wbc.config import ControllerConfig
 
-from .perturb import PerturbConfig
+from .episode.config import ObjectConfig, ScenarioConfig, SimConfig
+from .episode.perturb import PerturbConfig
+
+MOVED = {
+    "controller.min_normal_force": "planner.min_normal_force",
+    "controller.normal_force_ramp_s": "planner.normal_force_ramp_s",
+    "controller.fallback_solver": "controller.fallback_solvers (a list of names)",
+    "controller.w_swing_slack": "controller.w_swing",
+}
+"""Keys of earlier versions and where their setting lives now."""
+REMOVED = {
+    "controller.presolve": "the QP has no variable that its bounds fix any more, so there is nothing to substitute",
+    "controller.w_joint_slack": "joint limits are acceleration bounds that are always feasible, without slack variables"
+                                " (controller.joint_limit_horizon, controller.joint_brake_acc)",
+}
+"""Keys of earlier versions that have no setting any more, and why."""
 
 
 class ConfigError(WaiterError):
     """A configuration file, key or value is invalid."""
-
-
-@dataclass
-class ScenarioConfig:
-    name: str = "course"
-    """course (the paper's, the default) | walk (flat, no obstacles) | stand"""
-    duration: float = 0.0
-    """Simulated seconds; 0 means the scenario's own length (stand: 5 s)."""
-    seed: int = 0
-    """Seed of the perturbations (``[perturb]``); campaign repetitions use seed0, seed0 + 1, ..."""
-    walk_length: float = 0.0
-    """walk: the object's travel along -y (m); 0 means the course's start-to-goal distance."""
-
-
-@dataclass
-class ObjectConfig:
-    mass: float = 0.3
-    friction: float = 0.7
-    side: float = 0.08
-
-
-@dataclass
-class PlannerConfig:
-    name: str = "paper"
-    """Object trajectory planner: paper | quintic | ocp."""
-    speed: float = 0.15
-    """Cruise speed of the object along the path (m/s)."""
-    clearance: float = 0.02
-    """Clearance of the object's top (and the robot) from the wall (m)."""
-    start_delay: float = 0.5
-    """Seconds of standing before the first step."""
-    ramp: float = 2.0
-    """Seconds to reach the cruise speed (and to stop)."""
-    stance_time: float = 0.15
-    swing_time: float = 0.115
-    step_height: float = 0.05
-    com_drop: float = 0.05
-    """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
-    raibert_gain: float = 0.5
-    ocp_knots: int = 80
-    """ocp: grid intervals of the optimal-control problem (planners/ocp.py)."""
-    ocp_duration: float = 0.0
-    """ocp: fixed duration of the motion (s); 0 = free final time, traded against the other terms."""
-    ocp_w_time: float = 1.0
-    ocp_w_jerk: float = 1.0
-    ocp_w_margin: float = 10.0
-    """ocp: weight of the mean cone utilisation (the friction margin)."""
-    ocp_safety: float = 0.2
-    """ocp: the tray forces stay within (1 - ocp_safety) of the cone."""
-    ocp_max_tilt_deg: float = 15.0
-    ocp_max_acc: float = 2.0
-
-    def ocp_options(self):
-        """The ``ocp_*`` keys as :class:`planners.ocp.OCPOptions` (the speed limit is ``speed``)."""
-        from planners.ocp import OCPOptions
-
-        return OCPOptions(self.ocp_knots, self.ocp_duration, self.ocp_w_time, self.ocp_w_jerk, self.ocp_w_margin,
-                          self.ocp_safety, self.ocp_max_tilt_deg, self.ocp_max_acc, self.speed)
-
-
-@dataclass
-class SimConfig:
-    timestep: float = 0.001
-    ground_friction: float = 1.0
-    push_force: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    """A force (N, world) applied at the trunk's origin from push_start for push_duration (s)."""
-    push_start: float = 0.0
-    push_duration: float = 0.0
 
 
 @dataclass
@@ -111,39 +62,19 @@ class Config:
         """A short hash of the resolved config (for campaign tables and caches)."""
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
 
-    def object_spec(self) -> ObjectSpec:
-        return ObjectSpec(self.object.mass, self.object.friction, self.object.side)
+    def object_spec(self):
+        return self.object.spec()
 
     def validate(self) -> "Config":
-        if self.scenario.name not in SCENES:
-            raise UnknownNameError("scenario.name", self.scenario.name, SCENES)
-        if self.scenario.duration < 0:
-            raise ParameterError("scenario.duration", self.scenario.duration, "seconds >= 0 (0: the scenario's default)")
-        if self.scenario.walk_length < 0:
-            raise ParameterError("scenario.walk_length", self.scenario.walk_length, "metres >= 0 (0: the course's length)")
-        self.object_spec()
-        self.controller.validate()
-        require_positive("sim.timestep", self.sim.timestep)
-        require_positive("sim.ground_friction", self.sim.ground_friction)
+        for section in (self.scenario, self.object, self.sim, self.planner, self.perturb, self.controller):
+            section.validate()
         steps = self.sim.timestep * self.controller.rate_hz
         if abs(round(1.0 / steps) - 1.0 / steps) > 1e-9:
-            raise ParameterError("controller.rate_hz", self.controller.rate_hz, f"a rate whose period is a whole number of sim.timestep = {self.sim.timestep} s")
-        from planners.object_path import OBJECT_PLANNERS
-
-        if self.planner.name not in OBJECT_PLANNERS:
-            raise UnknownNameError("planner.name", self.planner.name, OBJECT_PLANNERS)
-        for key in ("speed", "stance_time", "swing_time", "ramp"):
-            require_positive(f"planner.{key}", getattr(self.planner, key))
-        if self.planner.name == "ocp":
-            self.planner.ocp_options().validate()
-        if len(self.sim.push_force) != 3:
-            raise ParameterError("sim.push_force", self.sim.push_force, "a list of 3 numbers (N)")
-        self.perturb.validate()
-        from wbc.solvers.registry import require_solver
-
-        require_solver(self.controller.solver, soc=self.controller.cone == "exact")
-        for name in filter(None, (n.strip() for n in self.controller.fallback_solver.split(","))):
-            require_solver(name, key="controller.fallback_solver")
+            raise ParameterError("controller.rate_hz", self.controller.rate_hz,
+                                 f"a rate whose period is a whole number of sim.timestep = {self.sim.timestep} s")
+        if 0 < self.scenario.duration < 1.0 / self.controller.rate_hz:
+            raise ParameterError("scenario.duration", self.scenario.duration,
+                                 f"0 (the scenario's own length) or at least one control period ({1.0 / self.controller.rate_hz:g} s)")
         return self
 
 
@@ -151,22 +82,28 @@ def _section_types(section) -> dict[str, type]:
     return {f.name: type(getattr(section, f.name)) for f in dataclasses.fields(section)}
 
 
-def _coerce(key: str, value: Any, target: type) -> Any:
-    if target is bool:
-        if isinstance(value, bool):
-            return value
-    elif target is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-    elif target is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return float(value)
-    elif target is list:
-        if isinstance(value, list):
-            return value
-    elif target is str:
-        if isinstance(value, str):
-            return value
+def _number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def _coerce(key: str, value: Any, target: type, default: Any) -> Any:
+    if target is bool and isinstance(value, bool):
+        return value
+    if target is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if target is float and _number(value):
+        if not math.isfinite(value):
+            raise ConfigError(f"{key} = {value!r} is not allowed: expected a finite number")
+        return float(value)
+    if target is list and isinstance(value, list):
+        if default and all(_number(x) for x in default):  # a numeric list takes numbers only
+            bad = [x for x in value if not _number(x) or not math.isfinite(x)]
+            if bad:
+                raise ConfigError(f"{key} = {value!r} is not allowed: expected a list of finite numbers ({bad[0]!r} is not one)")
+            return [float(x) for x in value]
+        return value
+    if target is str and isinstance(value, str):
+        return value
     raise ConfigError(f"{key} = {value!r} has the wrong type: expected {target.__name__}")
 
 
@@ -181,9 +118,14 @@ def apply(config: Config, values: dict[str, Any], origin: str = "config") -> Con
         target = getattr(config, sec)
         types = _section_types(target)
         for key, val in entries.items():
+            dotted = f"{sec}.{key}"
+            if dotted in MOVED:
+                raise ConfigError(f"{origin}: {dotted} has moved: use {MOVED[dotted]}")
+            if dotted in REMOVED:
+                raise ConfigError(f"{origin}: {dotted} was removed: {REMOVED[dotted]}")
             if key not in types:
-                raise ConfigError(f"{origin}: unknown key {sec}.{key}; allowed in [{sec}]: {', '.join(types)}")
-            setattr(target, key, _coerce(f"{sec}.{key}", val, types[key]))
+                raise ConfigError(f"{origin}: unknown key {dotted}; allowed in [{sec}]: {', '.join(types)}")
+            setattr(target, key, _coerce(dotted, val, types[key], getattr(target, key)))
     return config
 
 
@@ -200,18 +142,41 @@ def parse_override(text: str) -> dict[str, dict[str, Any]]:
     return {sec: {key: value}}
 
 
+def read_config_file(path: str | Path) -> dict[str, Any]:
+    """The nested values of a config file: TOML, or JSON (a stored run config, ``configs/<id>.json``
+    of a campaign, or a run's ``--json`` summary, whose ``config`` it takes)."""
+    p = Path(path)
+    if p.is_dir():
+        raise ConfigError(f"config file {str(p)!r} is a directory; expected a .toml or .json file")
+    if not p.is_file():
+        raise ConfigError(f"config file {str(p)!r} does not exist")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {str(p)!r} is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise ConfigError(f"config file {str(p)!r} cannot be read: {exc.strerror}") from None
+    if p.suffix.lower() == ".json":
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
+        if isinstance(data, dict) and isinstance(data.get("config"), dict):  # a run summary
+            data = data["config"]
+        if not isinstance(data, dict):
+            raise ConfigError(f"config file {str(p)!r}: expected a JSON object of sections")
+        return data
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+
+
 def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Config:
-    """Defaults, then the TOML file (if any), then each ``--set`` override; validated."""
+    """Defaults, then the config file (if any), then each ``--set`` override; validated."""
     cfg = Config()
     if path is not None:
-        p = Path(path)
-        if not p.is_file():
-            raise ConfigError(f"config file {str(p)!r} does not exist")
-        try:
-            data = tomllib.loads(p.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
-        apply(cfg, data, origin=str(p))
+        apply(cfg, read_config_file(path), origin=str(path))
     for text in overrides:
         apply(cfg, parse_override(text), origin=f"--set {text}")
     return cfg.validate()
@@ -220,3 +185,28 @@ def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str
 def config_from_dict(values: dict[str, dict[str, Any]]) -> Config:
     """A validated Config from nested values (e.g. a campaign cell)."""
     return apply(Config(), copy.deepcopy(values)).validate()
+
+
+def to_toml(cfg: Config) -> str:
+    """The resolved config as TOML that :func:`load_config` reads back to the same config."""
+    lines = []
+    for sec, entries in cfg.to_dict().items():
+        lines.append(f"[{sec}]")
+        for key, val in entries.items():
+            lines.append(f"{key} = {_toml_value(val)}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return "inf" if v == math.inf else ("-inf" if v == -math.inf else repr(v))
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"no TOML form for {v!r}")

@@ -1,45 +1,41 @@
-"""The interface every planner shares: it turns the current state into references and contacts."""
+"""The interface every planner shares: it turns this tick's state estimate into references and contacts."""
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
 
 import numpy as np
 
-from wbc.references import ContactState, References
-
-
-@dataclass
-class PlannerState:
-    """What planners may read each tick (all in {W}; quaternions wxyz)."""
-
-    t: float
-    com: np.ndarray
-    com_vel: np.ndarray
-    base_pos: np.ndarray
-    base_quat: np.ndarray
-    obj_pos: np.ndarray
-    obj_quat: np.ndarray
-    feet: np.ndarray  # (4, 3) foot contact points
-    foot_contact: np.ndarray  # (4,) bool, touching the ground in the simulator
+from wbc.estimate import StateEstimate
+from wbc.references import DEFAULT_MIN_NORMAL_FORCE, ContactState, References
 
 
 class Planner(ABC):
-    """A planner: ``reset`` once at t = 0, then ``update`` every control tick."""
+    """A planner: ``reset`` once at t = 0, then ``update`` every control tick.
+
+    Both get the loop's :class:`~wbc.estimate.StateEstimate` of this tick (``estimate.t`` is the
+    time); ``update`` returns the planner's own :class:`References` and :class:`ContactState`,
+    rewritten in place every tick.
+    """
 
     name = "planner"
+    planning_time_s = 0.0
+    """Wall time (s) spent planning before the run (an offline optimisation, for instance)."""
 
     @abstractmethod
-    def reset(self, state: PlannerState) -> None: ...
+    def reset(self, estimate: StateEstimate) -> None: ...
 
     @abstractmethod
-    def update(self, state: PlannerState) -> tuple[References, ContactState]: ...
+    def update(self, estimate: StateEstimate) -> tuple[References, ContactState]: ...
 
     @property
     def duration(self) -> float:
         """The planned motion's length (s); the episode lasts until then plus a settling time."""
         return 0.0
+
+    def describe(self) -> dict:
+        """What the run summary records about the plan."""
+        return {"name": self.name, "planning_s": self.planning_time_s}
 
 
 class StandPlanner(Planner):
@@ -47,17 +43,17 @@ class StandPlanner(Planner):
 
     name = "stand"
 
-    def __init__(self, min_normal_force: float = 2.0) -> None:
+    def __init__(self, min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE) -> None:
         self.refs = References()
         self.contact = ContactState(np.ones(4, dtype=bool), np.full(4, min_normal_force))
 
-    def reset(self, state: PlannerState) -> None:
+    def reset(self, estimate: StateEstimate) -> None:
         r = self.refs
-        r.com_pos[:] = state.com
-        r.base_quat[:] = state.base_quat
-        r.obj_pos[:] = state.obj_pos
-        r.obj_quat[:] = state.obj_quat
-        r.foot_pos[:] = state.feet
+        r.com_pos[:] = estimate.com
+        r.base_quat[:] = estimate.base_quat_wxyz()
+        r.obj_pos[:] = estimate.obj_pos
+        r.obj_quat[:] = estimate.obj_quat_wxyz()
+        r.foot_pos[:] = estimate.feet
 
-    def update(self, state: PlannerState) -> tuple[References, ContactState]:
+    def update(self, estimate: StateEstimate) -> tuple[References, ContactState]:
         return self.refs, self.contact

@@ -22,8 +22,9 @@ from scipy.interpolate import CubicSpline
 from robots.course import Course
 from robots.errors import ParameterError, UnknownNameError
 
+from .config import OBJECT_PLANNERS
+
 GRAVITY = 9.81
-OBJECT_PLANNERS = ("paper", "quintic", "ocp")
 
 
 @dataclass
@@ -71,7 +72,7 @@ def relax_band(y: np.ndarray, z_nom: float, zmax: np.ndarray, iters: int = 20000
 
 
 class TimeLaw:
-    """s(t) from 0 to L: smooth (quintic) ramp-up to ``speed``, cruise, ramp-down."""
+    """s(t) from 0 to L: smooth (quintic) ramp-up to ``speed``, cruise, ramp-down (vectorised over t)."""
 
     def __init__(self, length: float, speed: float, ramp_s: float, delay_s: float) -> None:
         self.L, self.v, self.Tr, self.t0 = length, speed, ramp_s, delay_s
@@ -81,70 +82,75 @@ class TimeLaw:
             ramp_len = length / 2.0
         self.cruise = (length - 2 * ramp_len) / speed
         self.duration = delay_s + 2 * self.Tr + self.cruise
-        self._s1 = self._ramp(self.Tr)[0]
+        self._s1 = float(self._ramp(np.array([self.Tr]))[0][0])
 
-    def _ramp(self, tau):  # velocity profile 0 -> v, smoothstep (C2); returns (s, v, a) of the ramp
-        x = min(max(tau / self.Tr, 0.0), 1.0)
+    def _ramp(self, tau: np.ndarray):  # velocity profile 0 -> v, smoothstep (C2); returns (s, v, a) of the ramp
+        x = np.clip(tau / self.Tr, 0.0, 1.0)
         vel = self.v * (10 * x**3 - 15 * x**4 + 6 * x**5)
         pos = self.v * self.Tr * (2.5 * x**4 - 3 * x**5 + x**6)
         acc = self.v / self.Tr * (30 * x**2 - 60 * x**3 + 30 * x**4)
         return pos, vel, acc
 
-    def __call__(self, t: float) -> tuple[float, float, float]:
-        tau = t - self.t0
-        if tau <= 0:
-            return 0.0, 0.0, 0.0
-        if tau < self.Tr:
-            return self._ramp(tau)
-        if tau < self.Tr + self.cruise:
-            return self._s1 + self.v * (tau - self.Tr), self.v, 0.0
-        if tau < 2 * self.Tr + self.cruise:
-            p, v, a = self._ramp(self.Tr - (tau - self.Tr - self.cruise))
-            return self.L - p, v, -a
-        return self.L, 0.0, 0.0
+    def __call__(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        tau = np.asarray(t, float) - self.t0
+        up = self._ramp(tau)
+        down = self._ramp(self.Tr - (tau - self.Tr - self.cruise))
+        cruising = (tau >= self.Tr) & (tau < self.Tr + self.cruise)
+        braking = (tau >= self.Tr + self.cruise) & (tau < 2 * self.Tr + self.cruise)
+        done = tau >= 2 * self.Tr + self.cruise
+        s = np.where(cruising, self._s1 + self.v * (tau - self.Tr), np.where(braking, self.L - down[0], up[0]))
+        sd = np.where(cruising, self.v, np.where(braking, down[1], up[1]))
+        sdd = np.where(cruising, 0.0, np.where(braking, -down[2], up[2]))
+        s, sd, sdd = np.where(done, self.L, s), np.where(done, 0.0, sd), np.where(done, 0.0, sdd)
+        before = tau <= 0
+        return np.where(before, 0.0, s), np.where(before, 0.0, sd), np.where(before, 0.0, sdd)
 
 
 class ObjectTrajectory:
     """p(t) = start + s(t) u (horizontal) with z = z(y): position, velocity, acceleration in {W}.
 
-    The shared planner interface: ``traj(t) -> (p, v, a)``, ``duration``, and, when ``tilts`` is
-    True, ``traj.tilt(t) -> (R_tilt, omega, omega_dot)``, the tray's rotation from its start
-    orientation and its angular velocity and acceleration in {W} (level trajectories do not tilt).
+    The shared planner interface: ``traj.sample_at(ts) -> (P, V, A)`` ((T, 3) arrays at the times
+    ``ts``), ``traj(t) -> (p, v, a)`` at one time, ``duration``, and, when ``tilts`` is True,
+    ``traj.tilt_at(ts) -> (R (T, 3, 3), W, W_dot)``, the tray's rotation from its start orientation and
+    its angular velocity and acceleration in {W} (level trajectories do not tilt).
     """
 
     tilts = False
     planning_time_s = 0.0
 
-    def __init__(self, spec: PathSpec, z_of_y) -> None:
+    def __init__(self, spec: PathSpec, z_of_s) -> None:
         self.spec = spec
         self.start, self.goal = np.asarray(spec.start, float), np.asarray(spec.goal, float)
         d = self.goal[:2] - self.start[:2]
         self.length = float(np.linalg.norm(d))
         self.u = d / self.length
         self.law = TimeLaw(self.length, spec.speed, spec.ramp_s, spec.start_delay_s)
-        self.z_of_y = z_of_y  # callable s -> (z, dz/ds, d2z/ds2) at arc length s
+        self.z_of_s = z_of_s  # arc lengths s (array) -> (z, dz/ds, d2z/ds2)
 
     @property
     def duration(self) -> float:
         return self.law.duration
 
+    def sample_at(self, ts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s, sd, sdd = self.law(np.atleast_1d(np.asarray(ts, float)))
+        z, z1, z2 = self.z_of_s(s)
+        P = np.empty((s.size, 3))
+        V = np.empty((s.size, 3))
+        A = np.empty((s.size, 3))
+        P[:, :2] = self.start[:2] + s[:, None] * self.u
+        V[:, :2] = sd[:, None] * self.u
+        A[:, :2] = sdd[:, None] * self.u
+        P[:, 2], V[:, 2], A[:, 2] = z, z1 * sd, z2 * sd**2 + z1 * sdd
+        return P, V, A
+
     def __call__(self, t: float):
-        s, sd, sdd = self.law(t)
-        p = np.empty(3)
-        v = np.empty(3)
-        a = np.empty(3)
-        p[:2] = self.start[:2] + s * self.u
-        v[:2] = sd * self.u
-        a[:2] = sdd * self.u
-        z, z1, z2 = self.z_of_y(s)
-        p[2], v[2], a[2] = z, z1 * sd, z2 * sd**2 + z1 * sdd
-        return p, v, a
+        P, V, A = self.sample_at([t])
+        return P[0], V[0], A[0]
 
     def sample(self, dt: float = 0.01):
         """Times and (T, 3) positions, velocities, accelerations."""
         t = np.arange(0.0, self.duration + dt, dt)
-        P = np.array([self(ti) for ti in t])
-        return t, P[:, 0], P[:, 1], P[:, 2]
+        return (t, *self.sample_at(t))
 
 
 def plan_object_path(name: str, course: Course, side: float, speed: float, clearance: float = 0.02,
@@ -172,17 +178,13 @@ def plan_object_path(name: str, course: Course, side: float, speed: float, clear
 
 
 def _spline_profile(spline: CubicSpline):
-    """s -> (z, z', z'') of a cubic spline, clamped to its knots: one interval search and Horner's
-    rule on the spline's coefficients instead of three scipy calls per control tick."""
-    x, c = spline.x, spline.c  # c[k, i]: coefficient of (s - x_i)^(3 - k) on interval i
-    lo, hi = float(x[0]), float(x[-1])
+    """s -> (z, z', z'') of a cubic spline, clamped to its knots."""
+    lo, hi = float(spline.x[0]), float(spline.x[-1])
+    d1, d2 = spline.derivative(1), spline.derivative(2)
 
-    def f(ss: float) -> tuple[float, float, float]:
-        ss = min(max(ss, lo), hi)
-        i = min(int(np.searchsorted(x, ss, side="right")) - 1, len(x) - 2)
-        h = ss - x[i]
-        c3, c2, c1, c0 = c[0, i], c[1, i], c[2, i], c[3, i]
-        return (float(((c3 * h + c2) * h + c1) * h + c0), float((3 * c3 * h + 2 * c2) * h + c1), float(6 * c3 * h + 2 * c2))
+    def f(ss: np.ndarray):
+        ss = np.clip(ss, lo, hi)
+        return spline(ss), d1(ss), d2(ss)
 
     return f
 
@@ -191,22 +193,24 @@ def _quintic_profile(s: np.ndarray, z_nom: float, zmax: np.ndarray):
     """Quintic segments z(s): nominal -> dip -> nominal over the obstacle's span, with margins."""
     blocked = np.isfinite(zmax) & (zmax < z_nom)
     if not blocked.any():
-        return lambda ss: (z_nom, 0.0, 0.0)
+        return lambda ss: (np.full_like(ss, z_nom), np.zeros_like(ss), np.zeros_like(ss))
     z_dip = float(np.min(zmax[blocked])) - 0.005
     s_in, s_out = float(s[blocked][0]), float(s[blocked][-1])
     span = max(0.6, 4.0 * (z_nom - z_dip))  # descend over >= 0.6 m
     knots = [(0.0, z_nom), (max(0.0, s_in - span), z_nom), (s_in, z_dip), (s_out, z_dip), (min(s[-1], s_out + span), z_nom), (float(s[-1]), z_nom)]
 
-    def f(ss):
+    def f(ss: np.ndarray):
+        z, z1, z2 = np.full_like(ss, z_nom), np.zeros_like(ss), np.zeros_like(ss)
         for (a, za), (b, zb) in zip(knots[:-1], knots[1:]):
-            if ss <= b or b == knots[-1][0]:
-                T = b - a
-                if T <= 0:
-                    continue
-                x = min(max((ss - a) / T, 0.0), 1.0)
-                dz = zb - za
-                return (za + dz * (10 * x**3 - 15 * x**4 + 6 * x**5), dz / T * (30 * x**2 - 60 * x**3 + 30 * x**4),
-                        dz / T**2 * (60 * x - 180 * x**2 + 120 * x**3))
-        return z_nom, 0.0, 0.0
+            T = b - a
+            if T <= 0:
+                continue
+            on = (ss >= a) & (ss <= b) if b < knots[-1][0] else ss >= a
+            x = np.clip((ss[on] - a) / T, 0.0, 1.0)
+            dz = zb - za
+            z[on] = za + dz * (10 * x**3 - 15 * x**4 + 6 * x**5)
+            z1[on] = dz / T * (30 * x**2 - 60 * x**3 + 30 * x**4)
+            z2[on] = dz / T**2 * (60 * x - 180 * x**2 + 120 * x**3)
+        return z, z1, z2
 
     return f

@@ -34,6 +34,7 @@ import casadi as ca
 import numpy as np
 
 from robots.course import Course
+from robots.object import bottom_vertices
 from robots.errors import ParameterError, WaiterError
 from wbc.cones import validate_cone
 
@@ -80,16 +81,18 @@ class OCPOptions:
 def tilt_rotation(phi, theta, lib=np):
     """R = Rx(phi) Ry(theta) (world-frame roll then pitch), for numpy or casadi symbols."""
     c1, s1, c2, s2 = lib.cos(phi), lib.sin(phi), lib.cos(theta), lib.sin(theta)
-    rows = [[c2, 0.0, s2], [s1 * s2, c1, -s1 * c2], [-c1 * s2, s1, c1 * c2]]
     if lib is np:
-        return np.array(rows, dtype=float)
+        zero = np.zeros_like(c1)
+        return np.array([[c2, zero, s2], [s1 * s2, c1, -s1 * c2], [-c1 * s2, s1, c1 * c2]], dtype=float)
+    rows = [[c2, 0.0, s2], [s1 * s2, c1, -s1 * c2], [-c1 * s2, s1, c1 * c2]]
     return ca.vertcat(*[ca.horzcat(*r) for r in rows])
 
 
 def tilt_rates(phi, phid, thd, phidd, thdd, lib=np):
     """World angular velocity and acceleration of Rx(phi) Ry(theta)."""
-    ey = [0.0, lib.cos(phi), lib.sin(phi)]  # Rx(phi) e_y
-    dey = [0.0, -lib.sin(phi) * phid, lib.cos(phi) * phid]
+    zero = 0.0 * phi
+    ey = [zero, lib.cos(phi), lib.sin(phi)]  # Rx(phi) e_y
+    dey = [zero, -lib.sin(phi) * phid, lib.cos(phi) * phid]
     w = [phid, thd * ey[1], thd * ey[2]]
     wd = [phidd, thdd * ey[1] + thd * dey[1], thdd * ey[2] + thd * dey[2]]
     if lib is np:
@@ -106,11 +109,10 @@ def face_normals(kind: str, edges: int, mu: float) -> tuple[np.ndarray, float]:
 
 
 def vertex_map(side: float) -> np.ndarray:
-    """G (6 x 12): the wrench about the cube's CoM (tray frame) of forces at its 4 bottom vertices."""
-    h = side / 2.0
+    """G (6 x 12): the wrench about the cube's CoM (tray frame) of forces at its 4 bottom vertices
+    (in :data:`robots.object.VERTEX_SIGNS` order)."""
     G = np.zeros((6, 12))
-    for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
-        r = np.array([sx * h, sy * h, -h])
+    for i, r in enumerate(bottom_vertices(side)):
         G[:3, 3 * i : 3 * i + 3] = np.eye(3)
         G[3:, 3 * i : 3 * i + 3] = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
     return G
@@ -132,32 +134,38 @@ class OCPTrajectory(ObjectTrajectory):
     def duration(self) -> float:
         return self.t0 + self.N * self.h
 
-    def _state(self, t: float) -> np.ndarray:
-        """[p, v, a] (9) and [ang, ang_d, ang_dd] (6) at t, exact on the cubic pieces."""
-        tau = t - self.t0
-        if tau <= 0:
-            return self.X[0]
-        k = min(int(tau / self.h), self.N - 1)
-        s = min(tau - k * self.h, self.h)
+    def _states(self, ts) -> np.ndarray:
+        """[p, v, a] (9) and [ang, ang_d, ang_dd] (6) at the times ``ts`` (T x 15), exact on the cubic pieces."""
+        tau = np.atleast_1d(np.asarray(ts, float)) - self.t0
+        k = np.clip((tau / self.h).astype(int), 0, self.N - 1)
+        s = np.clip(tau - k * self.h, 0.0, self.h)[:, None]
+        s = np.where(tau[:, None] <= 0, 0.0, s)
         x, j = self.X[k], self.J[k]
-        out = np.empty(15)
-        for pos, vel, acc, jj in ((slice(0, 3), slice(3, 6), slice(6, 9), j[:3]), (slice(9, 11), slice(11, 13), slice(13, 15), j[3:])):
-            p, v, a = x[pos], x[vel], x[acc]
-            out[pos] = p + v * s + a * s**2 / 2 + jj * s**3 / 6
-            out[vel] = v + a * s + jj * s**2 / 2
-            out[acc] = a + jj * s
+        x = np.where(tau[:, None] <= 0, self.X[0], x)
+        j = np.where(tau[:, None] <= 0, 0.0, j)
+        out = np.empty((tau.size, 15))
+        for pos, vel, acc, jj in ((slice(0, 3), slice(3, 6), slice(6, 9), j[:, :3]), (slice(9, 11), slice(11, 13), slice(13, 15), j[:, 3:])):
+            p, v, a = x[:, pos], x[:, vel], x[:, acc]
+            out[:, pos] = p + v * s + a * s**2 / 2 + jj * s**3 / 6
+            out[:, vel] = v + a * s + jj * s**2 / 2
+            out[:, acc] = a + jj * s
         return out
 
-    def __call__(self, t: float):
-        x = self._state(t)
-        return x[0:3].copy(), x[3:6].copy(), x[6:9].copy()
+    def sample_at(self, ts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        x = self._states(ts)
+        return x[:, 0:3], x[:, 3:6], x[:, 6:9]
+
+    def tilt_at(self, ts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(R_tilt (T, 3, 3), omega (T, 3), omega_dot (T, 3)) in {W} at the times ``ts``."""
+        x = self._states(ts)
+        R = np.moveaxis(tilt_rotation(x[:, 9], x[:, 10]), -1, 0)
+        w, wd = tilt_rates(x[:, 9], x[:, 11], x[:, 12], x[:, 13], x[:, 14])
+        return R, np.moveaxis(w, -1, 0), np.moveaxis(wd, -1, 0)
 
     def tilt(self, t: float):
         """(R_tilt, omega, omega_dot) in {W} at t."""
-        x = self._state(t)
-        R = tilt_rotation(x[9], x[10])
-        w, wd = tilt_rates(x[9], x[11], x[12], x[13], x[14])
-        return R, w, wd
+        R, w, wd = self.tilt_at([t])
+        return R[0], w[0], wd[0]
 
 
 def plan_ocp(course: Course, mass: float, side: float, mu: float, cone: str, edges: int, options: OCPOptions,

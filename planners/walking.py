@@ -4,21 +4,26 @@ from __future__ import annotations
 
 import numpy as np
 
+from robots.state import matrix_to_quat_wxyz, quat_wxyz_to_matrix
+from wbc.estimate import StateEstimate
 from wbc.references import ContactState, References
 
-from .base import Planner, PlannerState
-from robots.state import matrix_to_quat_wxyz, quat_wxyz_to_matrix
-
+from .base import Planner
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
-from .swing import swing_reference
+from .swing import swing_trajectory
+
+TABLE_COLUMNS = 38
+"""The leading entries of :attr:`References.vector` that depend on time only: CoM (position,
+velocity, acceleration), base orientation and rates, object {B} (position, velocity,
+acceleration, orientation, rates)."""
 
 
 class WalkingPlanner(Planner):
     """References for walking while carrying the object (paper IV-B).
 
-    - Object: the planned trajectory (position, velocity, acceleration); the tray level with the start's
-      heading, or tilted as the trajectory says (``ocp``). The CoM follows the position, not the tilt.
+    - Object: the planned trajectory (position, velocity, acceleration); the tray level with the
+      start's heading, or tilted as the trajectory says (``ocp``). The CoM follows the position, not the tilt.
     - CoM: the object's reference composed with the initial object-to-CoM offset in x, y (the
       paper's "+*"; the heading is constant along this path); its height follows the object's dip
       down to at most ``com_drop`` below the start (a smooth saturation), the arm takes the rest.
@@ -29,83 +34,112 @@ class WalkingPlanner(Planner):
       to stay on them, so the first steps move the feet under it), plus a Raibert term
       ``raibert_gain`` (v_com - v_ref) T_stance / 2; two cubic splines (lift, lower) of
       ``step_height``.
+
+    Everything that depends on time only (object and CoM references) is tabulated at every control
+    tick when the plan starts (:meth:`reset`); each swing is tabulated when it starts. A tick then
+    copies rows.
     """
 
     name = "walking"
 
-    def __init__(self, trajectory: ObjectTrajectory, scheduler: TrotScheduler, step_height: float = 0.05,
-                 com_drop: float = 0.05, raibert_gain: float = 0.5) -> None:
+    def __init__(self, trajectory: ObjectTrajectory, scheduler: TrotScheduler, dt: float, step_height: float = 0.05,
+                 com_drop: float = 0.05, raibert_gain: float = 0.5, settle_s: float = 2.0) -> None:
         self.traj = trajectory
         self.gait = scheduler
         self.gait.stop_s = trajectory.duration
+        self.dt = dt
         self.step_height, self.com_drop, self.raibert_gain = step_height, com_drop, raibert_gain
+        self.settle_s = settle_s
+        self.planning_time_s = trajectory.planning_time_s
         self.refs = References()
-        self.contact = ContactState()
-        self._lift = np.zeros((4, 3))
-        self._target = np.zeros((4, 3))
-        self._active_swing: tuple | None = None
+        self._swing_key: tuple | None = None
+        self._swing_tab: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._stance_prev = np.ones(4, dtype=bool)
 
     @property
     def duration(self) -> float:
         return self.traj.duration
 
-    def reset(self, state: PlannerState) -> None:
-        self.z_obj0 = float(state.obj_pos[2])
-        self.offset = state.com - state.obj_pos
-        self.com_z0 = float(state.com[2])
-        self.nominal = state.feet - state.feet.mean(axis=0)  # the start stance, centred on the CoM
+    def reset(self, estimate: StateEstimate) -> None:
+        self.z_obj0 = float(estimate.obj_pos[2])
+        self.offset = estimate.com - estimate.obj_pos
+        self.com_z0 = float(estimate.com[2])
+        self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
-        self.refs.base_quat[:] = state.base_quat
-        self.refs.obj_quat[:] = state.obj_quat
-        self.R_obj0 = quat_wxyz_to_matrix(state.obj_quat)
-        self.refs.foot_pos[:] = state.feet
-        self.foot_z0 = state.feet[:, 2].copy()
-
-    def com_reference(self, t: float, pva=None):
-        """CoM position, velocity, acceleration at t (``pva``: the object's reference at t, if known)."""
-        p, v, a = pva if pva is not None else self.traj(t)
-        c = p + self.offset
-        cv, ca_ = v.copy(), a.copy()
-        depth = self.z_obj0 - p[2]  # how far the object is below its start
-        D = self.com_drop
-        th = np.tanh(depth / D) if D > 0 else 0.0
-        c[2] = self.com_z0 - D * th
-        dth = (1.0 - th**2)  # d tanh(u)/du
-        # d/dt of -D tanh(depth/D), depth_dot = -v_z
-        cv[2] = dth * v[2]
-        ca_[2] = dth * a[2] - 2.0 * th * dth * v[2] ** 2 / D if D > 0 else 0.0
-        return c, cv, ca_
-
-    def update(self, state: PlannerState) -> tuple[References, ContactState]:
-        t = state.t
         r = self.refs
-        p, v, a = self.traj(t)
-        r.obj_pos[:], r.obj_vel[:], r.obj_acc[:] = p, v, a
+        r.base_quat[:] = estimate.base_quat_wxyz()
+        r.obj_quat[:] = estimate.obj_quat_wxyz()
+        r.foot_pos[:] = estimate.feet
+        self.R_obj0 = quat_wxyz_to_matrix(r.obj_quat)
+        n = int(np.ceil((self.traj.duration + self.settle_s) / self.dt)) + 2
+        self.table = self._tabulate(np.arange(n) * self.dt)
+
+    def _tabulate(self, ts: np.ndarray) -> np.ndarray:
+        """Rows of the time-only references (:data:`TABLE_COLUMNS` wide) at the times ``ts``."""
+        P, V, A = self.traj.sample_at(ts)
+        tab = np.zeros((ts.size, TABLE_COLUMNS))
+        tab[:, 0:3], tab[:, 3:6], tab[:, 6:9] = self.com_reference(P, V, A)
+        tab[:, 9:13] = self.refs.base_quat
+        tab[:, 19:22], tab[:, 22:25], tab[:, 25:28] = P, V, A
+        tab[:, 28:32] = self.refs.obj_quat
         if self.traj.tilts:
-            R, w, wd = self.traj.tilt(t)
-            r.obj_quat[:] = matrix_to_quat_wxyz(R @ self.R_obj0)
-            r.obj_omega[:], r.obj_omega_dot[:] = w, wd
-        r.com_pos[:], r.com_vel[:], r.com_acc[:] = self.com_reference(t, (p, v, a))
-        phase = self.gait.update(t, state.foot_contact)
-        self.contact.stance[:] = phase.stance
-        self.contact.min_normal_force[:] = phase.min_normal_force
-        self.contact.max_normal_force[:] = phase.max_normal_force
-        if phase.swing_pair is not None:
-            if self._active_swing != (phase.swing_pair, phase.swing_start):
-                self._active_swing = (phase.swing_pair, phase.swing_start)
-                t_mid = phase.swing_start + self.gait.swing_s + self.gait.stance_s / 2.0
-                c_mid, v_mid, _ = self.com_reference(t_mid)
-                for i in phase.swing_pair:
-                    self._lift[i] = state.feet[i]
-                    target = c_mid + self.nominal[i]  # z replaced below
-                    target[:2] += self.raibert_gain * (state.com_vel[:2] - r.com_vel[:2]) * self.gait.stance_s / 2.0
-                    target[2] = state.feet[i, 2]
-                    self._target[i] = target
-            for i in phase.swing_pair:
-                pos, vel, acc = swing_reference(self._lift[i], self._target[i], self.step_height, self.gait.swing_s, t - phase.swing_start)
-                r.foot_pos[i], r.foot_vel[i], r.foot_acc[i] = pos, vel, acc
-        st = phase.stance
-        r.foot_pos[st] = state.feet[st]
-        r.foot_vel[st] = 0.0
-        r.foot_acc[st] = 0.0
-        return r, self.contact
+            R, W, WD = self.traj.tilt_at(ts)
+            tab[:, 28:32] = [matrix_to_quat_wxyz(Rk @ self.R_obj0) for Rk in R]
+            tab[:, 32:35], tab[:, 35:38] = W, WD
+        return tab
+
+    def com_reference(self, P: np.ndarray, V: np.ndarray, A: np.ndarray):
+        """CoM positions, velocities, accelerations (T x 3 each) for the object references P, V, A."""
+        C, CV, CA = P + self.offset, V.copy(), A.copy()
+        D = self.com_drop
+        if D > 0:
+            th = np.tanh((self.z_obj0 - P[:, 2]) / D)  # how far the object is below its start, saturated
+            dth = 1.0 - th**2
+            C[:, 2] = self.com_z0 - D * th
+            CV[:, 2] = dth * V[:, 2]
+            CA[:, 2] = dth * A[:, 2] - 2.0 * th * dth * V[:, 2] ** 2 / D
+        else:
+            C[:, 2], CV[:, 2], CA[:, 2] = self.com_z0, 0.0, 0.0
+        return C, CV, CA
+
+    def _start_swing(self, estimate: StateEstimate, pair: tuple[int, int], start: float) -> None:
+        """Tabulate the swing of ``pair`` starting at ``start`` (nominal length plus the extension)."""
+        g = self.gait
+        t_mid = start + g.swing_s + g.stance_s / 2.0
+        P, V, A = self.traj.sample_at([t_mid])
+        c_mid = self.com_reference(P, V, A)[0][0]
+        com_vel_ref = self.refs.com_vel  # this tick's
+        ts = np.arange(int(np.ceil((g.swing_s + g.max_extension_s) / self.dt)) + 2) * self.dt
+        for i in pair:
+            target = c_mid + self.nominal[i]
+            target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
+            target[2] = estimate.feet[i, 2]
+            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
+        self._swing_key = (pair, start)
+
+    def update(self, estimate: StateEstimate) -> tuple[References, ContactState]:
+        t = estimate.t
+        r = self.refs
+        k = int(round(t / self.dt))
+        r.vector[:TABLE_COLUMNS] = self.table[min(k, len(self.table) - 1)]
+        contact = self.gait.update(t, estimate.foot_contact)
+        pair = self.gait.swing_pair
+        if pair is not None:
+            if self._swing_key != (pair, self.gait.swing_start):
+                self._start_swing(estimate, pair, self.gait.swing_start)
+            j = int(round((t - self.gait.swing_start) / self.dt))
+            for i in pair:
+                if not contact.stance[i]:
+                    pos, vel, acc = self._swing_tab[i]
+                    j_i = min(j, len(pos) - 1)
+                    r.foot_pos[i], r.foot_vel[i], r.foot_acc[i] = pos[j_i], vel[j_i], acc[j_i]
+        landed = contact.stance & ~self._stance_prev
+        if landed.any():  # a stance foot's reference is where it stands, at rest
+            r.foot_pos[landed] = estimate.feet[landed]
+            r.foot_vel[landed] = 0.0
+            r.foot_acc[landed] = 0.0
+        self._stance_prev[:] = contact.stance
+        return r, contact
+
+    def describe(self) -> dict:
+        return {**super().describe(), "early_touchdowns": self.gait.early_touchdowns, "late_touchdowns": self.gait.late_touchdowns}

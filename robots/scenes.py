@@ -16,12 +16,12 @@ import mujoco
 import numpy as np
 
 from .course import Course, paper_course
-from .errors import ParameterError, UnknownNameError, require_positive
+from .errors import UnknownNameError, WaiterError, require_positive
+from .object import ObjectSpec
 from .robot import LEGS, Robot
 from .start import start_configuration
 
 SCENES = ("stand", "walk", "course")
-TRAY_HALF_SIDE = 0.1
 OBJECT_BODY = "object"
 OBJECT_JOINT = "object_root"
 OBJECT_START_PENETRATION = 1e-4
@@ -35,27 +35,6 @@ whatever mu, time step, solimp or noslip iterations); at 0.002 s that creep drop
 # collision bits: robot geoms have contype 2 / conaffinity 1 (no self-collision); world geoms 1 / 2;
 # the object 1 / 1 (touches the world and the robot, the tray only through the explicit pair).
 _WORLD_CONTYPE, _WORLD_CONAFFINITY = 1, 2
-
-
-@dataclass(frozen=True)
-class ObjectSpec:
-    """The transported cube: mass m (kg), tray/object friction mu, side d (m)."""
-
-    mass: float = 0.3
-    friction: float = 0.7
-    side: float = 0.08
-
-    def __post_init__(self) -> None:
-        require_positive("object.mass", self.mass)
-        require_positive("object.friction", self.friction)
-        require_positive("object.side", self.side)
-        if self.side > 2 * TRAY_HALF_SIDE:
-            raise ParameterError("object.side", self.side, f"a side <= {2 * TRAY_HALF_SIDE} m (the tray is 0.2 x 0.2 m)")
-
-    @property
-    def inertia(self) -> float:
-        """Principal moment of inertia of the homogeneous cube, m d^2 / 6 (kg m^2)."""
-        return self.mass * self.side**2 / 6.0
 
 
 @dataclass
@@ -77,6 +56,17 @@ class Scene:
     foot_geoms: np.ndarray
     wall_geoms: np.ndarray
     block_geoms: dict[str, int]
+    tray_site: int
+    """The tray contact frame ``tray_top``."""
+    trunk_body: int
+    base_qpos: int
+    """Address of the robot's free joint in qpos (position, then the wxyz quaternion)."""
+    touch_sensors: slice
+    """sensordata of the feet's contact sensors: per foot, CONTACT_SLOTS x (found, normal x, y, z)."""
+    wall_sensors: slice
+    """sensordata of the wall's contact sensors (found counts); empty without a wall."""
+    tray_sensor: slice
+    """sensordata of the tray/object contact sensor (TRAY_CONTACT_SLOTS x 13)."""
 
     frozen: bool = False
 
@@ -87,10 +77,9 @@ class Scene:
             smap = self.robot.state_map(self.model)
             smap.to_mujoco(self.q_start, np.zeros(self.robot.nv), self.data.qpos, self.data.qvel)
         mujoco.mj_kinematics(self.model, self.data)
-        sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
-        R = self.data.site_xmat[sid].reshape(3, 3)
+        R = self.data.site_xmat[self.tray_site].reshape(3, 3)
         # 0.1 mm into the tray, so the tray/object contact exists from the first step
-        p = self.data.site_xpos[sid] + R @ np.array([0.0, 0.0, self.obj.side / 2.0 - OBJECT_START_PENETRATION])
+        p = self.data.site_xpos[self.tray_site] + R @ np.array([0.0, 0.0, self.obj.side / 2.0 - OBJECT_START_PENETRATION])
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, R.ravel())
         self.data.qpos[self.object_qpos : self.object_qpos + 3] = p
@@ -121,13 +110,16 @@ def build_scene(
     obj = obj or ObjectSpec()
     require_positive("scene.ground_friction", ground_friction)
     require_positive("sim.timestep", timestep)
-    robot = robot or Robot()
+    robot = robot or Robot(object_side=obj.side)
+    if abs(robot.object_side - obj.side) > 1e-12:
+        raise WaiterError(f"the robot model was built for an object of side {robot.object_side} m, the scene's object has "
+                          f"side {obj.side} m: build Robot(object_side={obj.side})")
     course = paper_course(lintel_height) if name == "course" else Course()
     goal = course.object_goal
     if name == "walk" and walk_length > 0:
         goal = (course.object_start[0], course.object_start[1] - walk_length, course.object_start[2])
     course = Course(course.blocks, course.wall, ground_friction, course.object_start, goal)
-    q0 = start_configuration(robot, obj.side, course.object_start)
+    q0 = start_configuration(robot, course.object_start)
 
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     spec.modelname = f"{robot.name}_{name}"
@@ -148,6 +140,7 @@ def build_scene(
     pair.solref = [max(TRAY_CONTACT_TIMECONST, 2.0 * timestep), 1.0]
     excl = spec.add_exclude()
     excl.bodyname1, excl.bodyname2 = "tray", OBJECT_BODY
+    _add_contact_sensors(spec, course)
     model = spec.compile()
     data = mujoco.MjData(model)
 
@@ -170,10 +163,62 @@ def build_scene(
         foot_geoms=np.array([gid(f"{leg}_foot") for leg in LEGS]),
         wall_geoms=np.array(wall, dtype=int),
         block_geoms={b.name: gid(b.name) for b in course.blocks},
+        tray_site=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tray_top"),
+        trunk_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk"),
+        base_qpos=int(model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "root")]),
+        touch_sensors=_sensor_span(model, [f"touch_{leg}" for leg in LEGS]),
+        wall_sensors=_sensor_span(model, [f"touch_wall_{k}" for k in range(3)] if course.wall is not None else []),
+        tray_sensor=_sensor_span(model, ["tray_contact"]),
     )
     scene.frozen = freeze_robot
     scene.reset()
     return scene
+
+
+CONTACT_SLOTS = 4
+"""Contacts a foot's contact sensor reports (every one is checked)."""
+TRAY_CONTACT_SLOTS = 8
+"""Tray/object contacts the tray sensor reports: per contact (count, force in the contact frame,
+position, normal from the object to the tray, first tangent)."""
+
+
+def _add_contact_sensors(spec: mujoco.MjSpec, course: Course) -> None:
+    """MuJoCo contact sensors: per foot, its contacts with the world's geoms (floor, blocks) and their
+    normals, and per wall part whether anything touches it (both evaluated with the collision
+    detection, in mj_step1); the tray/object contacts with their forces (after the constraint solve)."""
+    F = mujoco.mjtConDataField
+    for leg in LEGS:
+        s = spec.add_sensor()
+        s.name, s.type = f"touch_{leg}", mujoco.mjtSensor.mjSENS_CONTACT
+        s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_foot"
+        s.reftype, s.refname = mujoco.mjtObj.mjOBJ_BODY, "world"
+        s.intprm[0] = (1 << int(F.mjCONDATA_FOUND)) | (1 << int(F.mjCONDATA_NORMAL))
+        s.intprm[1], s.intprm[2] = 0, CONTACT_SLOTS
+    s = spec.add_sensor()  # evaluated after the constraint solve: the forces of the step just taken
+    s.name, s.type = "tray_contact", mujoco.mjtSensor.mjSENS_CONTACT
+    s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, OBJECT_BODY
+    s.reftype, s.refname = mujoco.mjtObj.mjOBJ_GEOM, "tray"
+    s.intprm[0] = sum(1 << int(f) for f in (F.mjCONDATA_FOUND, F.mjCONDATA_FORCE, F.mjCONDATA_POS, F.mjCONDATA_NORMAL,
+                                             F.mjCONDATA_TANGENT))
+    s.intprm[1], s.intprm[2] = 0, TRAY_CONTACT_SLOTS
+    if course.wall is not None:
+        for k, name in enumerate(("wall_pillar_0", "wall_pillar_1", "wall_lintel")):
+            s = spec.add_sensor()
+            s.name, s.type = f"touch_wall_{k}", mujoco.mjtSensor.mjSENS_CONTACT
+            s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, name
+            s.intprm[0] = 1 << int(F.mjCONDATA_FOUND)
+            s.intprm[1], s.intprm[2] = 0, 1
+
+
+def _sensor_span(model: mujoco.MjModel, names: list[str]) -> slice:
+    if not names:
+        return slice(0, 0)
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, n) for n in names]
+    adr = [int(model.sensor_adr[i]) for i in ids]
+    end = adr[-1] + int(model.sensor_dim[ids[-1]])
+    if end - adr[0] != sum(int(model.sensor_dim[i]) for i in ids):
+        raise RuntimeError(f"sensors {names} are not contiguous in sensordata")
+    return slice(adr[0], end)
 
 
 def _freeze(spec: mujoco.MjSpec, robot: Robot, q: np.ndarray) -> None:

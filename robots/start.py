@@ -20,9 +20,10 @@ START_ARM = (0.0, -0.4, 0.0, 0.4, 0.0, 0.0)
 START_PENETRATION = 5e-4
 
 
-def start_configuration(robot: Robot, side: float, object_pos=(0.0, -0.7, 0.8)) -> np.ndarray:
+def start_configuration(robot: Robot, object_pos=(0.0, -0.7, 0.8)) -> np.ndarray:
     """Pinocchio configuration q (nq,) of the start: base upright at x = y = 0, feet spheres
-    0.5 mm into z = 0, arm solved so the object's CoM frame is at ``object_pos`` with the tray level."""
+    0.5 mm into z = 0, arm solved so the object's CoM frame {B} (of the robot's object side) is at
+    ``object_pos`` with the tray level."""
     q = pin.neutral(robot.model)
     joints = np.zeros(robot.nj)
     for leg, vals in START_LEGS.items():
@@ -34,7 +35,7 @@ def start_configuration(robot: Robot, side: float, object_pos=(0.0, -0.7, 0.8)) 
     # feet start 0.5 mm into the floor, so the contacts exist from the first step (a foot in the air
     # at t = 0 would be whipped by the stance torques)
     q[2] = -_lowest_foot_point(robot, q) - START_PENETRATION
-    fid = robot.add_object_frame(side)
+    fid = robot.frame_ids[OBJECT_FRAME]
     target = np.asarray(object_pos, dtype=float)
     arm = robot.arm_joint_index[[1, 3, 5]] + 7  # shoulder_flexion, elbow_flexion, wrist_flexion
     data = robot.model.createData()

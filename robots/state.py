@@ -11,6 +11,7 @@ So v_mj = T(q) v_pin with T = blockdiag(R_WB, I_3, I_n): only the linear base ve
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 
@@ -34,6 +35,28 @@ def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+def quat_wxyz_to_matrices(Q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (T x 3 x 3) of unit quaternions (T x 4, wxyz), vectorised."""
+    Q = np.asarray(Q, float)
+    Q = Q / np.linalg.norm(Q, axis=-1, keepdims=True)
+    w, x, y, z = Q[..., 0], Q[..., 1], Q[..., 2], Q[..., 3]
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
+    ], axis=-2)
+
+
+def matrices_to_quat_wxyz(R: np.ndarray) -> np.ndarray:
+    """Unit quaternions (T x 4, wxyz, w >= 0) of rotation matrices (T x 3 x 3)."""
+    R = np.asarray(R, float).reshape(-1, 3, 3)
+    out = np.empty((R.shape[0], 4))
+    for k in range(R.shape[0]):
+        mujoco.mju_mat2Quat(out[k], R[k].ravel())
+    out[out[:, 0] < 0] *= -1.0
+    return out
 
 
 def matrix_to_quat_wxyz(R: np.ndarray) -> np.ndarray:
@@ -70,16 +93,18 @@ class StateMap:
         self.ctrl_index = np.asarray(ctrl_index, dtype=np.intp)
         self.nq = self.qpos_index.size
         self.nv = self.qvel_index.size
+        # the gather that also reorders the quaternion wxyz -> xyzw
+        self._gather_q = self.qpos_index[[0, 1, 2, 4, 5, 6, 3, *range(7, self.nq)]]
+        self._R = np.zeros(9)
+        self._lin = np.zeros(3)
 
     def to_pinocchio(self, qpos: np.ndarray, qvel: np.ndarray, q_out: np.ndarray, v_out: np.ndarray) -> None:
         """Write Pinocchio's (q, v) from MuJoCo's (qpos, qvel) into preallocated arrays."""
-        q_out[:] = qpos[self.qpos_index]
-        qw = q_out[3]
-        q_out[3:6] = q_out[4:7]
-        q_out[6] = qw
-        v_out[:] = qvel[self.qvel_index]
-        R = quat_wxyz_to_matrix(qpos[self.qpos_index[3:7]])
-        v_out[0:3] = R.T @ v_out[0:3]
+        np.take(qpos, self._gather_q, out=q_out)
+        np.take(qvel, self.qvel_index, out=v_out)
+        mujoco.mju_quat2Mat(self._R, qpos[self.qpos_index[3:7]])
+        mujoco.mju_mulMatTVec3(self._lin, self._R, v_out[0:3])
+        v_out[0:3] = self._lin
 
     def to_mujoco(self, q: np.ndarray, v: np.ndarray, qpos_out: np.ndarray, qvel_out: np.ndarray) -> None:
         """Write the robot's part of MuJoCo's (qpos, qvel) from Pinocchio's (q, v), in place."""

@@ -1,8 +1,12 @@
 import pytest
 
 from benchmarks.config import load_config
-from benchmarks.scenario import run_episode
+from benchmarks.episode import run_episode
 from robots import Robot
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: a closed-loop run or campaign of more than a few seconds (deselect with -m 'not slow')")
 
 
 @pytest.fixture(scope="session")
@@ -12,5 +16,5 @@ def robot() -> Robot:
 
 @pytest.fixture(scope="session")
 def default_course() -> dict:
-    """The default course (numeric robot terms, VM evaluation), summary and log."""
-    return run_episode(load_config(None, ["controller.codegen=vm"]), keep_log=True)
+    """The default course on the defaults (compiled, fused tick), summary and log."""
+    return run_episode(load_config(None), keep_log=True)

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from benchmarks.analysis import analyze
+from benchmarks.campaign.analysis import analyze
 
 
 def _synthetic(tmp_path, reps=4, seed=1):

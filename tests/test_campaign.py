@@ -12,23 +12,23 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmarks.campaign import CampaignStore, RunSpec, code_digest, is_timing_column, load_campaign
+from benchmarks.campaign import CampaignStore, RunSpec, code_digest, execute_run, load_campaign, run_campaign
+from benchmarks.campaign.store import is_timing_column
 from benchmarks.config import ConfigError
-from benchmarks.executors import execute_run, run_campaign
 from robots.errors import UnknownNameError
 
 QUICK = "quick"
 
 
 def _waiter(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "benchmarks.cli", *args], capture_output=True, text=True, **kw)
+    return subprocess.run([sys.executable, "-m", "benchmarks", *args], capture_output=True, text=True, **kw)
 
 
 @pytest.fixture(scope="module")
 def resumed_quick(tmp_path_factory):
     """The quick campaign killed (SIGKILL, whole process group) during its second run, then resumed."""
     out = tmp_path_factory.mktemp("quick_local")
-    proc = subprocess.Popen([sys.executable, "-m", "benchmarks.cli", "campaign", QUICK, "--jobs", "1", "--quiet", "--out", str(out)],
+    proc = subprocess.Popen([sys.executable, "-m", "benchmarks", "campaign", QUICK, "--jobs", "1", "--quiet", "--out", str(out)],
                             start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     runs = out / "runs"
     deadline = time.monotonic() + 300
@@ -46,6 +46,7 @@ def resumed_quick(tmp_path_factory):
     return out, killed_rows, stamps
 
 
+@pytest.mark.slow
 def test_resume_after_kill_completes_without_duplicates(resumed_quick):
     out, killed_rows, stamps = resumed_quick
     camp = load_campaign(QUICK)
@@ -58,7 +59,8 @@ def test_resume_after_kill_completes_without_duplicates(resumed_quick):
     for name, stamp in stamps.items():  # runs done before the kill were not run again
         assert (out / "runs" / name).stat().st_mtime_ns == stamp
     # every swept value, the seed, the config hash and its side file, versions are in the table
-    for col in ("object.mass", "scenario.seed", "config_hash", "version.mujoco", "tick_us.p99", "stage_us.solve.median"):
+    for col in ("object.mass", "scenario.seed", "config_hash", "version.mujoco", "version.daqp", "version.adam-robotics",
+                "env.python", "env.cpu", "env.commit", "tick_us.p99", "stage_us.solve.median"):
         assert col in df
     for h in df["config_hash"]:
         cfg = json.loads((out / "configs" / f"{h}.json").read_text())
@@ -66,6 +68,7 @@ def test_resume_after_kill_completes_without_duplicates(resumed_quick):
     assert not list(out.glob(".*.tmp")) and not list((out / "runs").glob(".*.tmp"))
 
 
+@pytest.mark.slow
 def test_ray_executor_gives_identical_rows(resumed_quick, tmp_path):
     pytest.importorskip("ray")
     out_local = resumed_quick[0]
@@ -79,6 +82,7 @@ def test_ray_executor_gives_identical_rows(resumed_quick, tmp_path):
     pd.testing.assert_frame_equal(a[cols], b[cols])
 
 
+@pytest.mark.slow
 def test_repetitions_differ_and_seeds_reproduce(resumed_quick):
     df = pd.read_csv(resumed_quick[0] / "runs.csv")
     one_mass = df[df["object.mass"] == df["object.mass"].iloc[0]]
@@ -86,6 +90,7 @@ def test_repetitions_differ_and_seeds_reproduce(resumed_quick):
     assert one_mass["T"].nunique() == len(one_mass)
 
 
+@pytest.mark.slow
 def test_failing_run_is_a_row_and_the_campaign_goes_on(tmp_path):
     camp_file = tmp_path / "fail.toml"
     camp_file.write_text(
@@ -95,10 +100,12 @@ def test_failing_run_is_a_row_and_the_campaign_goes_on(tmp_path):
     camp = load_campaign(str(camp_file))
     store = run_campaign(camp, str(tmp_path / "out"), jobs=2, progress=False)
     df = pd.read_csv(store.dir / "runs.csv").set_index("object.mass")
+    res = _waiter("campaign", str(camp_file), "--quiet", "--out", str(tmp_path / "out"))  # nothing left to run
+    assert res.returncode == 1 and "1 failed" in res.stdout  # a documented non-zero status
     assert len(df) == 2
-    # 20 kg on a 0.7 m arm needs ~140 N m at the shoulder (limit 60): the run fails and says how
+    # 20 kg on a 0.7 m arm needs ~140 N m at the shoulder (limit 60): the run fails and says how and when
     assert not df.loc[20.0, "success"] and df.loc[20.0, "status"] in ("fall", "drop", "qp_failure", "slip")
-    assert df.loc[20.0, "qp_failures"] > 0
+    assert df.loc[20.0, "failure_time_s"] < 1.0
     assert df.loc[0.3, "status"] == "success"
 
 
@@ -122,6 +129,9 @@ def test_an_exception_in_a_run_is_its_row():
         ('[axes]\n"object.friction" = [-0.5]\n', ["object.friction", "-0.5"]),
         ('[[variants]]\n"controller.cone" = "inner"\n', ["variant 1", "label"]),
         ('[axes\n', ["not valid TOML"]),
+        ('[campaign]\nseed0 = -5\n', ["seed0", ">= 0"]),
+        ('[campaign]\ntimeout_s = nan\n', ["timeout_s", "finite"]),
+        ('[campaign]\nname = "../../../x"\n', ["campaign.name", "directory"]),
     ],
 )
 def test_bad_campaign_files_give_clear_errors(tmp_path, text, words):
@@ -149,6 +159,7 @@ def test_shipped_campaigns_resolve():
     assert paper[0].config["perturb"]["push_max_n"] == 15.0
 
 
+@pytest.mark.slow
 def test_reuse_copies_runs_with_identical_configs(resumed_quick, tmp_path):
     src = resumed_quick[0]
     t0 = time.monotonic()
@@ -161,6 +172,7 @@ def test_reuse_copies_runs_with_identical_configs(resumed_quick, tmp_path):
     assert all("reused_from" in json.loads(p.read_text()) for p in (tmp_path / "runs").glob("*.json"))
 
 
+@pytest.mark.slow
 def test_runs_of_other_code_are_redone_not_reused(resumed_quick, tmp_path):
     src = resumed_quick[0]
     camp = load_campaign(QUICK)

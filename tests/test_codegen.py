@@ -1,30 +1,94 @@
-"""The compiled (JIT) QP function equals CasADi's VM, and a second build comes from the disk cache."""
+"""Compiled functions equal CasADi's VM; the compile cache verifies what it loads and falls back to the VM."""
 
+import os
+import stat
+
+import casadi as ca
 import numpy as np
+import pytest
 
-from helpers import controller_at_start
+from helpers import controller_at_start, swing_refs
 from wbc.codegen import BufferedFunction, c_compiler
 from wbc.config import ControllerConfig
 
-import pytest
+needs_cc = pytest.mark.skipif(c_compiler() is None, reason="no C compiler on this machine")
 
 
-@pytest.mark.skipif(c_compiler() is None, reason="no C compiler on this machine")
-def test_jit_matches_vm_and_is_cached(tmp_path, monkeypatch):
-    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path))
-    ctrl, scene, q, v, refs = controller_at_start(ControllerConfig(codegen="vm"))
-    rng = np.random.default_rng(0)
-    v = rng.normal(scale=0.1, size=v.size)
-    ctrl.step(q, v, refs, ctrl.contact_state([False, True, True, False]))
+def small_function(k: float = 2.0) -> ca.Function:
+    x = ca.SX.sym("x", 3)
+    return ca.Function("waiter_cache_probe", [x], [k * ca.sin(x) + ca.dot(x, x)], ["x"], ["y"])
+
+
+@needs_cc
+def test_the_qp_function_compiled_equals_the_vm():
+    ctrl, est, refs = controller_at_start(ControllerConfig(codegen="vm", tick="staged"))
+    est.v[:] = np.random.default_rng(0).normal(scale=0.1, size=est.v.size)
+    est.update()
+    stance = [False, True, True, False]
+    ctrl.step(est, swing_refs(refs, stance), ctrl.contact_state(stance))  # every parameter block set
+    ctrl.compiled()
     vm_out = [o.copy() for o in ctrl.compiled.outputs]
-    jit = BufferedFunction(ctrl.function, "jit")
-    assert not jit.cache_hit and jit.compile_time_s > 0
-    jit.inputs[0][:] = ctrl.compiled.inputs[0]
+    jit = BufferedFunction(ctrl.function, "jit", inputs=[ctrl.terms.vector, ctrl.params.vector])
+    assert jit.mode == "jit"
     jit()
     for name, a, b in zip(jit.names_out, vm_out, jit.outputs):
         finite = np.isfinite(a)
         assert np.array_equal(finite, np.isfinite(b)), name
         assert np.allclose(a[finite], b[finite], rtol=1e-12, atol=1e-12), name
-    again = BufferedFunction(ctrl.function, "jit")
-    assert again.cache_hit
-    assert list(tmp_path.glob("*.so"))
+
+
+def _build(tmp_path, monkeypatch, k=2.0) -> BufferedFunction:
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path))
+    f = BufferedFunction(small_function(k), "jit")
+    f.inputs[0][:] = [0.1, 0.2, 0.3]
+    f()
+    return f
+
+
+@needs_cc
+def test_a_second_build_comes_from_the_cache_and_the_cache_is_private(tmp_path, monkeypatch):
+    cache = tmp_path / "cache"
+    first = _build(cache, monkeypatch)
+    assert not first.cache_hit and first.mode == "jit"
+    second = _build(cache, monkeypatch)
+    assert second.cache_hit
+    assert np.allclose(second.outputs[0], 2 * np.sin([0.1, 0.2, 0.3]) + 0.14)
+    assert stat.S_IMODE(cache.stat().st_mode) == 0o700
+    assert len(list(cache.glob("*.so"))) == 1 and len(list(cache.glob("*.sha256"))) == 1
+
+
+@needs_cc
+@pytest.mark.parametrize("damage", ["truncated", "empty", "foreign", "no digest"])
+def test_a_damaged_or_foreign_cached_library_is_rebuilt_not_loaded(tmp_path, monkeypatch, damage):
+    cache = tmp_path / "cache"
+    _build(cache, monkeypatch)
+    lib = next(cache.glob("*.so"))
+    if damage == "truncated":
+        lib.write_bytes(lib.read_bytes()[: lib.stat().st_size // 3])
+    elif damage == "empty":
+        lib.write_bytes(b"")
+    elif damage == "foreign":  # another (valid) library under this one's name
+        other = _build(tmp_path / "other", monkeypatch, k=5.0)
+        assert not other.cache_hit
+        lib.write_bytes(next((tmp_path / "other").glob("*.so")).read_bytes())
+        monkeypatch.setenv("LEGGED_WAITER_CACHE", str(cache))
+    else:
+        lib.with_suffix(".sha256").unlink()
+    again = _build(cache, monkeypatch)
+    assert not again.cache_hit  # rebuilt
+    assert np.allclose(again.outputs[0], 2 * np.sin([0.1, 0.2, 0.3]) + 0.14)  # the right code ran
+
+
+def test_a_failing_compiler_falls_back_to_the_vm_with_its_error(tmp_path, monkeypatch):
+    broken = tmp_path / "cc"
+    broken.write_text("#!/bin/sh\necho 'cc: error: unsupported option -O2 on this target' >&2\nexit 1\n")
+    broken.chmod(0o755)
+    monkeypatch.setenv("CC", str(broken))
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
+    with pytest.warns(RuntimeWarning, match="unsupported option -O2.*VM"):
+        f = BufferedFunction(small_function(), "jit")
+    assert f.mode == "vm" and "exit 1" in f.fallback_reason
+    f.inputs[0][:] = [0.1, 0.2, 0.3]
+    f()
+    assert np.allclose(f.outputs[0], 2 * np.sin([0.1, 0.2, 0.3]) + 0.14)
+    assert os.environ["CC"] == str(broken)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from benchmarks.metrics import compute_metrics, inverse_robustness
+from benchmarks.episode.metrics import compute_metrics, inverse_robustness
 
 
 def synthetic_log(n=1000, dt=0.001, mu=0.7, alpha=0.2, offset=0.01, acc=2.0, scenario="course"):

@@ -31,7 +31,7 @@ def test_knot_forces_satisfy_the_dynamics_and_the_cone(fast_low_friction):
         need = np.r_[R.T @ (m * (a + [0, 0, GRAVITY])), R.T @ (I * wd)]
         f = info["forces"][k]
         assert np.allclose(G @ f.ravel(), need, atol=1e-6)
-        # inside the pyramid shrunk by the safety margin (20 %), every vertex loaded
+        # inside the pyramid shrunk by the safety margin (20 %), every vertex loaded (VERTEX_SIGNS order)
         assert np.all(inside_polyhedral(f, 0.2 * (1 - info["safety"]), "inner", 4, tol=1e-6))
         assert np.all(f[:, 2] > 0)
 

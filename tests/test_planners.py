@@ -5,7 +5,7 @@ import pytest
 
 from planners.gait import TrotScheduler
 from planners.object_path import allowed_height, plan_object_path
-from planners.swing import swing_reference
+from planners.swing import swing_reference, swing_trajectory
 from robots import ParameterError, UnknownNameError, paper_course
 from robots.course import Course
 
@@ -16,8 +16,8 @@ def run_schedule(sched: TrotScheduler, T: float, contact_fn):
     out = []
     for k in range(int(T / DT)):
         t = k * DT
-        ph = sched.update(t, contact_fn(t, sched))
-        out.append((t, ph.stance.copy(), ph.min_normal_force.copy(), ph.max_normal_force.copy()))
+        c = sched.update(t, contact_fn(t, sched))
+        out.append((t, c.stance.copy(), c.min_normal_force.copy(), c.max_normal_force.copy()))
     return out
 
 
@@ -40,9 +40,9 @@ def test_trot_timing_nominal():
 def test_trot_cycle_and_early_touchdown():
     def contact(t, s):
         c = np.ones(4, bool)
-        if s._swinging is not None:
-            elapsed = t - s._swing_start
-            c[list(s._swinging)] = elapsed >= 0.08  # touches down after 80 ms (nominal 115 ms)
+        if s.swing_pair is not None:
+            elapsed = t - s.swing_start
+            c[list(s.swing_pair)] = elapsed >= 0.08  # touches down after 80 ms (nominal 115 ms)
         return c
 
     sched = TrotScheduler(start_s=0.0)
@@ -60,8 +60,8 @@ def test_trot_cycle_and_early_touchdown():
 def test_trot_with_nominal_touchdown_has_the_paper_cycle():
     def contact(t, s):
         c = np.ones(4, bool)
-        if s._swinging is not None:
-            c[list(s._swinging)] = t - s._swing_start >= 0.115 - 1e-9
+        if s.swing_pair is not None:
+            c[list(s.swing_pair)] = t - s.swing_start >= 0.115 - 1e-9
         return c
 
     sched = TrotScheduler(start_s=0.0)
@@ -73,7 +73,7 @@ def test_trot_with_nominal_touchdown_has_the_paper_cycle():
 
 def test_normal_force_ramps():
     sched = TrotScheduler(start_s=0.0)
-    rows = run_schedule(sched, 0.6, lambda t, s: np.ones(4, bool) if s._swinging is None or t - s._swing_start > 0.1 else np.array([1, 1, 1, 1], bool) & ~np.isin(np.arange(4), s._swinging))
+    rows = run_schedule(sched, 0.6, lambda t, s: np.ones(4, bool) if s.swing_pair is None or t - s.swing_start > 0.1 else np.array([1, 1, 1, 1], bool) & ~np.isin(np.arange(4), s.swing_pair))
     fmin = np.array([r[2] for r in rows])
     fmax = np.array([r[3] for r in rows])
     stance = np.array([r[1] for r in rows])
@@ -87,8 +87,9 @@ def test_normal_force_ramps():
 def test_swing_spline_is_continuous_and_reaches_its_height():
     start, end, h, T = np.array([0.1, 0.2, 0.0]), np.array([0.1, 0.12, 0.0]), 0.05, 0.115
     ts = np.linspace(0, T, 2001)
-    P = np.array([swing_reference(start, end, h, T, t) for t in ts])
-    pos, vel, acc = P[:, 0], P[:, 1], P[:, 2]
+    pos, vel, acc = swing_trajectory(start, end, h, T, ts)
+    one = swing_reference(start, end, h, T, ts[700])
+    assert np.allclose(one[0], pos[700]) and np.allclose(one[1], vel[700]) and np.allclose(one[2], acc[700])
     assert pos[0] == pytest.approx(start) and pos[-1] == pytest.approx(end)
     assert np.abs(vel[0]).max() < 1e-12 and np.abs(vel[-1]).max() < 1e-9
     assert pos[:, 2].max() == pytest.approx(h, abs=1e-6)
@@ -134,10 +135,10 @@ def test_one_foot_of_the_pair_lands_early():
     """A foot that touches down early (a block) goes back to stance while its partner still swings."""
     def contact(t, s):
         c = np.ones(4, bool)
-        if s._swinging is not None:
-            e = t - s._swing_start
-            c[s._swinging[0]] = e >= 0.08
-            c[s._swinging[1]] = e >= 0.115
+        if s.swing_pair is not None:
+            e = t - s.swing_start
+            c[s.swing_pair[0]] = e >= 0.08
+            c[s.swing_pair[1]] = e >= 0.115
         return c
 
     sched = TrotScheduler(start_s=0.0)
@@ -147,3 +148,14 @@ def test_one_foot_of_the_pair_lands_early():
     assert not stance[k0 + 70, 0] and not stance[k0 + 70, 3]
     assert stance[k0 + 90, 0] and not stance[k0 + 90, 3]  # fl down at 80 ms, br still up
     assert stance[k0 + 120].all()
+
+
+def test_time_law_and_trajectories_are_vectorised_consistently():
+    """sample_at (vectorised, what the walking planner tabulates) equals one-time evaluation."""
+    traj = plan_object_path("quintic", paper_course(), 0.08, 0.15)
+    ts = np.linspace(0.0, traj.duration + 1.0, 37)
+    P, V, A = traj.sample_at(ts)
+    for k in (0, 5, 20, 36):
+        p, v, a = traj(ts[k])
+        assert np.allclose(p, P[k]) and np.allclose(v, V[k]) and np.allclose(a, A[k])
+    assert np.allclose(P[-1], paper_course().object_goal) and np.allclose(V[-1], 0.0)

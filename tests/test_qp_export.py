@@ -1,26 +1,23 @@
-"""QPs recorded in the loop, exported in qpsolvers' format, load as a qpbenchmark test set."""
+"""QPs recorded in the loop by a hook, exported in qpsolvers' format, and qpbenchmark run on them."""
 
-import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import qpsolvers
 
 from benchmarks.config import load_config
-from benchmarks.scenario import run_episode
-
-ROOT = Path(__file__).resolve().parents[1]
+from benchmarks.episode import QPExporter, run_episode
 
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
     out = tmp_path_factory.mktemp("qps") / "run0"
-    cfg = load_config(None, ["scenario.name=walk", "scenario.duration=0.8"])
-    run_episode(cfg, export_qps=(4, str(out)))
+    hook = QPExporter(4, out)
+    run_episode(load_config(None, ["scenario.name=walk", "scenario.duration=0.8"]), hooks=[hook])
+    assert len(hook.written) == 4
     return out
 
 
@@ -29,7 +26,7 @@ def test_exported_qps_are_the_whole_body_qp(exported):
     assert len(files) == 4
     for f in files:
         p = qpsolvers.Problem.load(str(f))
-        assert p.P.shape[0] == p.q.size > 50 and np.allclose(p.P, p.P.T)
+        assert p.P.shape[0] == p.q.size == 56 and np.allclose(p.P, p.P.T)
         x1 = qpsolvers.solve_problem(p, solver="daqp").x
         x2 = qpsolvers.solve_problem(p, solver="clarabel").x
         assert x1 is not None and x2 is not None
@@ -42,12 +39,16 @@ def test_exported_qps_are_the_whole_body_qp(exported):
         assert np.max(np.abs(x1[:24] - x2[:24])) < 1e-3 * max(1.0, np.max(np.abs(x1[:24])))
 
 
-def test_qpbenchmark_lists_the_exported_problems(exported):
-    exe = shutil.which("qpbenchmark")
-    if exe is None:
+@pytest.mark.slow
+def test_qpbenchmark_runs_on_the_exported_problems_without_a_terminal(exported, tmp_path):
+    if shutil.which("qpbenchmark") is None:
         pytest.skip("qpbenchmark is not installed")
-    env = {**os.environ, "WAITER_QP_DIR": str(exported.parent)}
-    res = subprocess.run([exe, str(ROOT / "benchmarks" / "whole_body_qps.py"), "list_problems"], capture_output=True, text=True, env=env, timeout=300)
-    assert res.returncode == 0, res.stderr
+    res = subprocess.run([sys.executable, "-m", "benchmarks", "qpbenchmark", str(exported.parent), "--out", str(tmp_path),
+                          "--solver", "daqp"],
+                         capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert res.returncode == 0, res.stderr[-2000:]
+    results = (tmp_path / "results.csv").read_text()
     for f in exported.glob("*.npz"):
-        assert f"run0/{f.stem}" in res.stdout + res.stderr
+        assert f"run0/{f.stem}" in results
+    report = (tmp_path / "whole_body_qps.md").read_text()
+    assert "daqp" in report and "Shifted geometric mean" in report

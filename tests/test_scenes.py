@@ -129,3 +129,33 @@ def test_quaternion_helpers():
     q = np.array([np.cos(0.3), 0, 0, np.sin(0.3)])
     R = quat_wxyz_to_matrix(q)
     assert R @ [1, 0, 0] == pytest.approx([np.cos(0.6), np.sin(0.6), 0])
+
+
+def test_contact_sensors_agree_with_the_contact_list():
+    """The reader's foot touchdowns and wall flag (MuJoCo contact sensors) against the contact list
+    itself, tick by tick over a walk onto the course's first block, with the robot held by the QP."""
+    from benchmarks.config import load_config
+    from benchmarks.episode import Episode, TickInfo
+
+    checked = []
+
+    class FromContactList:
+        def start(self, episode):
+            self.sc, self.reader = episode.scene, episode.reader
+
+        def __call__(self, info: TickInfo):
+            sc, d = self.sc, info.data
+            touch, wall = np.zeros(4, bool), False
+            for i in range(d.ncon):
+                c = d.contact[i]
+                g = (int(c.geom[0]), int(c.geom[1]))
+                if set(g) & set(sc.wall_geoms.tolist()):
+                    wall = True
+                for foot, other in (g, g[::-1]):
+                    if foot in sc.foot_geoms.tolist() and sc.model.geom_bodyid[other] == 0 and abs(c.frame[2]) >= 0.7:
+                        touch[sc.foot_geoms.tolist().index(foot)] = True
+            checked.append(np.array_equal(touch, info.estimate.foot_contact) and wall == self.reader.wall)
+
+    ep = Episode(load_config(None, ["scenario.duration=2.5", "controller.codegen=vm"]), hooks=[FromContactList()])
+    ep.run()
+    assert len(checked) == ep.n_ticks and all(checked)

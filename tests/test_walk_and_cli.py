@@ -7,21 +7,20 @@ import sys
 import numpy as np
 import pytest
 
-from benchmarks.config import ConfigError, load_config, parse_override
-from benchmarks.runlog import load_log
-from benchmarks.metrics import compute_metrics
-from benchmarks.scenario import run_episode
+from benchmarks.config import ConfigError, load_config, parse_override, to_toml
+from benchmarks.episode import compute_metrics, load_log, run_episode
 
 
+@pytest.mark.slow
 def test_short_walk_holds_the_object():
     """1.5 s of the walk scene: four swings, the robot walks toward -y with the object on the tray."""
-    cfg = load_config(None, ["scenario.name=walk", "scenario.duration=1.5", "controller.codegen=vm"])
+    cfg = load_config(None, ["scenario.name=walk", "scenario.duration=1.5"])
     s = run_episode(cfg, keep_log=True)
-    log = s["_log"]
+    log = s.log
     assert s["qp_failures"] == 0
     assert not s["fell"] and not s["dropped"]
     assert s["slip_max_m"] < 0.003
-    lifted = (~log["stance"]).sum(axis=0) * log["dt"]
+    lifted = (~log["stance"]).sum(axis=0) * s["config"]["sim"]["timestep"]
     assert np.all(lifted > 0.1)  # every foot swung
     swings = np.sum(np.diff((~log["stance"][:, 0]).astype(int)) == 1)
     assert swings >= 2
@@ -47,11 +46,39 @@ def test_config_errors_name_key_value_and_allowed():
     assert parse_override("sim.push_force=[1, 2, 3]") == {"sim": {"push_force": [1, 2, 3]}}
 
 
-def test_config_file(tmp_path):
+@pytest.mark.parametrize("key, new", [("controller.min_normal_force=3.0", "planner.min_normal_force"),
+                                      ("controller.normal_force_ramp_s=0.01", "planner.normal_force_ramp_s"),
+                                      ("controller.fallback_solver=clarabel", "controller.fallback_solvers")])
+def test_moved_keys_name_their_new_place(key, new):
+    with pytest.raises(ConfigError, match=f"has moved: use {new}"):
+        load_config(None, [key])
+    with pytest.raises(ConfigError, match="was removed"):
+        load_config(None, ["controller.presolve=fixed"])
+
+
+def test_the_fallback_list_is_checked_once_with_one_rule():
+    with pytest.raises(ValueError, match="controller.fallback_solvers 'nope'.*'clarabel'"):
+        load_config(None, ['controller.fallback_solvers=["nope"]'])
+    with pytest.raises(ValueError, match="controller.fallback_solvers = 'piqp' cannot handle controller.cone = 'exact'"):
+        load_config(None, ["controller.cone=exact", "controller.solver=clarabel", 'controller.fallback_solvers=["clarabel", "piqp"]'])
+    cfg = load_config(None, ['controller.fallback_solvers=["clarabel", "piqp"]', "controller.on_failure=hold"])
+    assert cfg.controller.fallbacks == ()
+
+
+def test_config_file_and_the_resolved_config_round_trip(tmp_path):
     p = tmp_path / "c.toml"
     p.write_text('[object]\nmass = 0.4\n[controller]\ncone = "outer"\ncone_edges = 6\n')
     cfg = load_config(p, ["object.side=0.06"])
     assert (cfg.object.mass, cfg.object.side, cfg.controller.cone, cfg.controller.cone_edges) == (0.4, 0.06, "outer", 6)
+    resolved = tmp_path / "resolved.toml"
+    resolved.write_text(to_toml(cfg))
+    assert load_config(resolved).to_dict() == cfg.to_dict()
+    js = tmp_path / "stored.json"
+    js.write_text(json.dumps(cfg.to_dict()))
+    assert load_config(js).to_dict() == cfg.to_dict()
+    summary = tmp_path / "summary.json"
+    summary.write_text(json.dumps({"status": "success", "config": cfg.to_dict()}))
+    assert load_config(summary).digest() == cfg.digest()
     bad = tmp_path / "bad.toml"
     bad.write_text("[object\nmass = 1")
     with pytest.raises(ConfigError, match="not valid TOML"):
@@ -59,7 +86,7 @@ def test_config_file(tmp_path):
 
 
 def _waiter(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "benchmarks.cli", *args], capture_output=True, text=True, **kw)
+    return subprocess.run([sys.executable, "-m", "benchmarks", *args], capture_output=True, text=True, **kw)
 
 
 def test_cli_solvers_prints_bare_names():
@@ -71,14 +98,15 @@ def test_cli_solvers_prints_bare_names():
 
 
 def test_cli_run_json_and_log(tmp_path):
-    js, lg = tmp_path / "s.json", tmp_path / "s.npz"
-    out = _waiter("run", "--set", "scenario.name=stand", "--set", "scenario.duration=0.5", "--set", "controller.codegen=vm", "--json", str(js), "--log", str(lg), "--quiet")
+    js, lg = tmp_path / "s.json", tmp_path / "s.log"
+    out = _waiter("run", "--set", "scenario.name=stand", "--set", "scenario.duration=0.5", "--json", str(js), "--log", str(lg), "--quiet")
     assert out.returncode == 0, out.stderr
     s = json.loads(js.read_text())
     for key in ("status", "success", "sim_time_s", "wall_time_s", "realtime_factor", "slip_max_m", "object_goal_error_m",
                 "R", "R_sim", "T", "S", "qp_failures", "peak_joint_speed", "tick_us", "solve_us", "setup_s", "config"):
         assert key in s, key
     assert set(s["tick_us"]) >= {"median", "p99", "max"} and set(s["solve_us"]) >= {"median", "p99"}
+    assert lg.is_file() and not (tmp_path / "s.log.npz").exists()  # exactly the path asked for
     log = load_log(lg)
     again = compute_metrics(log)  # the summary is recomputable from the (float32) log
     assert again["R"] == pytest.approx(s["R"], rel=1e-5) and again["slip_max_m"] == pytest.approx(s["slip_max_m"], abs=1e-6)

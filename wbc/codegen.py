@@ -1,12 +1,18 @@
-"""Build-once evaluation of CasADi functions into preallocated NumPy arrays.
+"""Build-once evaluation of CasADi functions into preallocated NumPy arrays, and the compile cache.
 
-Three back ends, chosen by ``mode``:
+Two back ends, chosen by ``mode`` (``controller.codegen``):
 - ``"jit"``: the function's C code (CasADi's code generator) is compiled with the system C compiler
-  into a shared library, cached on disk under a key made of the generated source and the compiler
-  flags, then loaded with ``casadi.external``; a second start does not recompile.
+  into a shared library, cached on disk under a key made of the generated source, the compiler and
+  its flags, then loaded with ``casadi.external``; a second start does not recompile.
 - ``"vm"``: CasADi's own virtual machine, for machines without a C compiler.
 - ``"auto"``: ``jit`` when a compiler is found, else ``vm``.
 In all cases the call goes through ``Function.buffer()``: no NumPy <-> DM conversion per call.
+
+The cache is not trusted blindly: each library is installed with a digest of its bytes beside it
+(``<name>.sha256``) and checked before it is loaded; a library that is missing its digest, does not
+match it, or cannot be loaded is rebuilt. The cache directory is created readable by its owner
+only. When compiling fails, the function falls back to CasADi's VM with a warning that quotes the
+compiler's error.
 """
 
 from __future__ import annotations
@@ -15,8 +21,10 @@ import hashlib
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import casadi as ca
@@ -25,14 +33,15 @@ import numpy as np
 from robots.errors import UnknownNameError
 
 MODES = ("auto", "jit", "vm")
-CFLAGS = ("-O2", "-fPIC", "-shared", "-march=x86-64", "-fno-math-errno")
+CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-math-errno").split())
+"""Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them)."""
 
 
 def cache_dir() -> Path:
-    """Where compiled libraries live: $LEGGED_WAITER_CACHE, else ~/.cache/legged-waiter."""
+    """Where compiled libraries live: $LEGGED_WAITER_CACHE, else ~/.cache/legged-waiter (mode 0700)."""
     root = os.environ.get("LEGGED_WAITER_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "legged-waiter")
     path = Path(root)
-    path.mkdir(parents=True, exist_ok=True)
+    path.mkdir(parents=True, exist_ok=True, mode=0o700)
     return path
 
 
@@ -42,6 +51,15 @@ def c_compiler() -> str | None:
         if cand and shutil.which(cand):
             return shutil.which(cand)
     return None
+
+
+def resolve_mode(mode: str) -> str:
+    """``controller.codegen`` -> "jit" or "vm"."""
+    if mode not in MODES:
+        raise UnknownNameError("controller.codegen", mode, MODES)
+    if mode == "auto":
+        return "jit" if c_compiler() else "vm"
+    return mode
 
 
 def generate_c(f: ca.Function, directory: Path, name: str | None = None) -> Path:
@@ -54,46 +72,121 @@ def generate_c(f: ca.Function, directory: Path, name: str | None = None) -> Path
     return directory / f"{name}.c"
 
 
-def compile_cached(f: ca.Function) -> tuple[ca.Function, float, bool]:
-    """Compile ``f`` to a shared library (cached); return (external function, seconds, was_cached)."""
+def daqp_link() -> tuple[str, ...]:
+    """Compiler arguments for C code that calls DAQP (CasADi's daqp conic): the DAQP that CasADi's
+    wheel ships, linked statically when its archive is there (the library then depends on nothing
+    outside itself), else dynamically with a run path to CasADi's directory."""
+    root = Path(ca.__file__).resolve().parent
+    static = root / "libdaqpstat.a"
+    if static.is_file():
+        return (f"-I{root / 'include'}", str(static), "-Wl,--exclude-libs,ALL")
+    return (f"-I{root / 'include'}", f"-L{root}", "-ldaqp", f"-Wl,-rpath,{root}")
+
+
+class CompileError(RuntimeError):
+    """The C compiler failed; the message quotes its error output."""
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _verified(lib: Path) -> bool:
+    """The cached library exists and matches the digest recorded when it was installed."""
+    stamp = lib.with_suffix(".sha256")
+    try:
+        return lib.is_file() and stamp.is_file() and stamp.read_text().strip() == _digest(lib)
+    except OSError:
+        return False
+
+
+def _install(cc: str, src: Path, lib: Path, link: tuple[str, ...]) -> None:
+    """Compile ``src`` beside ``lib`` and move it (then its digest) into place atomically."""
+    tmp_lib = lib.with_name(f".{lib.name}.{os.getpid()}.tmp")
+    cmd = [cc, *CFLAGS, str(src), "-o", str(tmp_lib), *link, "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        tmp_lib.unlink(missing_ok=True)
+        err = (res.stderr or res.stdout).strip().splitlines()
+        raise CompileError(f"{Path(cc).name} failed on {src.name} (exit {res.returncode}): " + " | ".join(err[-6:]))
+    digest = _digest(tmp_lib)
+    tmp_stamp = lib.with_name(f".{lib.stem}.sha256.{os.getpid()}.tmp")
+    tmp_stamp.write_text(digest + "\n")
+    os.replace(tmp_lib, lib)  # atomic: concurrent workers never load a torn library
+    os.replace(tmp_stamp, lib.with_suffix(".sha256"))
+
+
+def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True) -> tuple[ca.Function, float, bool]:
+    """Compile ``f`` to a shared library (cached, verified); return (external function, seconds, was_cached).
+
+    ``link``: extra compiler arguments (include directories, static libraries). Raises
+    :class:`CompileError` when there is no compiler or the compiler fails.
+    """
     cc = c_compiler()
     if cc is None:
-        raise RuntimeError("no C compiler found (set $CC, or use mode 'vm')")
+        raise CompileError("no C compiler found (set $CC, or use controller.codegen = 'vm')")
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         src = generate_c(f, Path(tmp))
         code = src.read_bytes()
-        key = hashlib.sha256(code + " ".join(CFLAGS).encode() + cc.encode()).hexdigest()[:20]
+        key = hashlib.sha256(code + " ".join((*CFLAGS, *link)).encode() + cc.encode()).hexdigest()[:20]
         lib = cache_dir() / f"{f.name()}_{key}.so"
-        cached = lib.exists()
+        cached = _verified(lib)
         if not cached:
-            tmp_lib = lib.with_suffix(f".{os.getpid()}.tmp")
-            subprocess.run([cc, *CFLAGS, str(src), "-o", str(tmp_lib), "-lm"], check=True, capture_output=True)
-            os.replace(tmp_lib, lib)  # atomic: concurrent workers never load a torn library
-    return ca.external(f.name(), str(lib)), time.perf_counter() - t0, cached
+            if notice:
+                print(f"legged-waiter: compiling {f.name()} ({len(code) // 1024} kB of C; about a minute on a first start) "
+                      f"into {lib.parent} (set LEGGED_WAITER_CACHE to move it); later runs load it from there",
+                      file=sys.stderr, flush=True)
+            _install(cc, src, lib, link)
+    try:
+        ext = ca.external(f.name(), str(lib))
+    except RuntimeError:
+        if not cached:
+            raise
+        lib.unlink(missing_ok=True)  # verified but unloadable (e.g. another machine's build): rebuild once
+        return compile_cached(f, link, notice)
+    return ext, time.perf_counter() - t0, cached
 
 
 class BufferedFunction:
     """A CasADi function evaluated in place: write ``inputs[i]``, call, read ``outputs[i]``.
 
-    Matrix outputs are exposed as (rows, cols) views of column-major buffers.
+    Matrix outputs are exposed as (rows, cols) views of column-major buffers. ``inputs`` and
+    ``outputs`` may be given (flat float arrays of the right sizes) so that the function reads and
+    writes other objects' memory directly. ``link``: extra compiler arguments for the JIT mode.
+    Calling returns CasADi's status: 0 on success (a nested solver that fails makes it nonzero; the
+    outputs computed before that solver are then written, the later ones keep their old values).
     """
 
-    def __init__(self, f: ca.Function, mode: str = "auto") -> None:
-        if mode not in MODES:
-            raise UnknownNameError("controller.codegen", mode, MODES)
-        if mode == "auto":
-            mode = "jit" if c_compiler() else "vm"
-        self.mode = mode
+    def __init__(self, f: ca.Function, mode: str = "auto", *, inputs: list | None = None, outputs: list | None = None,
+                 link: tuple[str, ...] = ()) -> None:
+        mode = resolve_mode(mode)
         self.compile_time_s = 0.0
         self.cache_hit = False
+        self.fallback_reason = ""
         if mode == "jit":
-            self.f, self.compile_time_s, self.cache_hit = compile_cached(f)
+            try:
+                self.f, self.compile_time_s, self.cache_hit = compile_cached(f, link)
+            except CompileError as exc:
+                warnings.warn(f"{exc}; evaluating {f.name()} in CasADi's VM instead (slower)", RuntimeWarning, stacklevel=2)
+                self.fallback_reason = str(exc)
+                mode, self.f = "vm", f
         else:
             self.f = f
-        self.inputs = [np.zeros(f.size1_in(i) * f.size2_in(i)) for i in range(f.n_in())]
-        self._out_buffers = [np.zeros((f.size2_out(i), f.size1_out(i))) for i in range(f.n_out())]
-        self.outputs = [b.T for b in self._out_buffers]
+        self.mode = mode
+        self.inputs = list(inputs) if inputs is not None else [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
+        for i, a in enumerate(self.inputs):
+            if a.size != f.nnz_in(i) or a.dtype != np.float64 or not a.flags.c_contiguous:
+                raise ValueError(f"input {f.name_in(i)} of {f.name()}: expected {f.nnz_in(i)} contiguous floats")
+        flat = list(outputs) if outputs is not None else [None] * f.n_out()
+        self._out_buffers = []
+        for i in range(f.n_out()):
+            buf = flat[i] if i < len(flat) and flat[i] is not None else np.zeros(f.nnz_out(i))
+            if buf.size != f.nnz_out(i):
+                raise ValueError(f"output {f.name_out(i)} of {f.name()}: expected {f.nnz_out(i)} floats")
+            self._out_buffers.append(buf)
+        self.outputs = [b if f.size2_out(i) == 1 else b.reshape(f.size2_out(i), f.size1_out(i)).T
+                        for i, b in enumerate(self._out_buffers)]
         self.names_out = [f.name_out(i) for i in range(f.n_out())]
         self._buf, self._trigger = self.f.buffer()
         for i, a in enumerate(self.inputs):
@@ -101,11 +194,12 @@ class BufferedFunction:
                 self._buf.set_arg(i, memoryview(a))
         for i, b in enumerate(self._out_buffers):
             if b.size:  # an empty output (e.g. no cones) has no buffer to bind
-                self._buf.set_res(i, memoryview(b.reshape(-1)))
+                self._buf.set_res(i, memoryview(b))
+        self._ret = self._buf.ret
 
-    def __call__(self) -> list[np.ndarray]:
+    def __call__(self) -> int:
         self._trigger()
-        return self.outputs
+        return self._ret()
 
     def output(self, name: str) -> np.ndarray:
         return self.outputs[self.names_out.index(name)]

@@ -2,22 +2,25 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
-from robots.errors import ParameterError, UnknownNameError, require_positive
+from robots.errors import ParameterError, UnknownNameError, WaiterError, require_positive
 
-from .cones import validate_cone
 from .codegen import MODES
+from .cones import validate_cone
+from .robot_terms import TERMS
 from .tasks.object_task import OBJECT_TASKS
 
 FAILURE_POLICIES = ("hold", "fallback")
-TERMS = ("auto", "numeric", "symbolic")
-PRESOLVE = ("fixed", "none")
+TICKS = ("auto", "fused", "staged")
+MAX_CONE_EDGES = 64
+"""More edges than this buy nothing over the exact cone and make the QP unreasonably large."""
 
 
 @dataclass
 class ControllerConfig:
-    """Whole-body QP controller settings (paper IV-C; starting values from the reference facts).
+    """Whole-body QP controller settings (paper IV-C; starting values from the paper's public code).
 
     ``ground_friction`` is the controller's own ground friction coefficient: the blocks' real
     friction is unknown to it, and the slipperiest block has 0.4. With 0.3 the inner pyramid and the
@@ -36,23 +39,22 @@ class ControllerConfig:
     """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
     contact's rattle back into the CoM task and sustain a rocking of small cubes on the tray."""
     codegen: str = "auto"
+    """``jit``: the functions are compiled to C (cached); ``vm``: CasADi's VM; ``auto``: jit with a C compiler."""
     terms: str = "auto"
-    """Where the robot terms come from: ``numeric`` (Pinocchio each tick, fed to the QP function as
-    parameters) or ``symbolic`` (CasADi expressions of (q, v) from pinocchio.casadi or adam, evaluated
-    like the QP function; see wbc.robot_terms_symbolic). ``auto`` takes the faster one as measured by
-    benchmarks/tick_latency.py (results/tick_latency.md): symbolic when the functions are compiled
-    (codegen jit, or auto with a C compiler), numeric under CasADi's VM, where Pinocchio is faster."""
-    presolve: str = "fixed"
-    """``fixed``: the variables pinned by their bounds in this contact mode (stance-foot slacks, swing-foot
-    forces) are substituted before the solve (wbc.presolve; same optimum, about half of DAQP's time,
-    benchmarks/qp_reduction.py); ``none``: every solver gets the full QP."""
+    """Where the robot terms come from: ``numeric`` (Pinocchio each tick) or ``symbolic`` (CasADi
+    expressions of (q, v) from pinocchio.casadi or adam, compiled like the QP; wbc.robot_terms_symbolic).
+    ``auto``: symbolic when the functions are compiled (the faster there), numeric under CasADi's VM
+    (where Pinocchio is the faster); the measurements are in results/tick_latency_terms.md."""
+    tick: str = "auto"
+    """``fused``: the QP data, DAQP (CasADi's daqp conic) and the torques are one compiled call;
+    ``staged``: the compiled QP function, then the solver's adapter, then the torques;
+    ``auto``: fused for ``solver = "daqp"`` with compiled functions, staged otherwise."""
     on_failure: str = "fallback"
-    """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve with
-    ``fallback_solver`` (DAQP's infeasibility test trips on a few ill-conditioned QPs that interior
-    point solvers solve), then hold."""
-    fallback_solver: str = "clarabel"
-    """Comma-separated solver names tried in order when the main solve fails. Clarabel (interior
-    point, 0.1 s time limit) proves infeasibility in ~2 ms; ProxQP is not a default because on an
+    """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve the same QP
+    with each of ``fallback_solvers`` in turn, then hold."""
+    fallback_solvers: list = field(default_factory=lambda: ["clarabel"])
+    """Solver names tried in order when the main solve fails. Clarabel (interior point, 0.1 s time
+    limit) proves infeasibility in a few milliseconds; ProxQP is not a default because on an
     infeasible QP its inner loop can run for tens of seconds whatever its ``max_iter``."""
     residual_tol: float = 1e-6
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
@@ -71,33 +73,54 @@ class ControllerConfig:
     """Weights on a - y, the tray's acceleration error (object_task = consistent): the tray's own
     rotation must be tracked stiffly (a cube rocks on its edges otherwise), which an M_b-scaled
     weight (inertia ~ 3e-4 kg m^2) would not do."""
-    w_swing_slack: float = 1000.0
-    w_joint_slack: float = 1e4
+    w_swing: float = 1000.0
+    """Weight of the swing feet's acceleration error (the softened (14))."""
     w_acc: float = 1e-3
     w_force: float = 1e-4
-    min_normal_force: float = 2.0
-    normal_force_ramp_s: float = 0.02
     joint_limit_horizon: float = 0.01
+    """Horizon (s) over which the joint position and speed limits become acceleration bounds."""
+    joint_brake_acc: float = 100.0
+    """The largest deceleration (rad/s^2) the joint limit bounds may ask for (they stay feasible)."""
 
     def validate(self) -> "ControllerConfig":
         validate_cone(self.cone, self.cone_edges)
-        if self.object_task not in OBJECT_TASKS:
-            raise UnknownNameError("controller.object_task", self.object_task, OBJECT_TASKS)
-        if self.codegen not in MODES:
-            raise UnknownNameError("controller.codegen", self.codegen, MODES)
-        if self.terms not in TERMS:
-            raise UnknownNameError("controller.terms", self.terms, TERMS)
-        if self.presolve not in PRESOLVE:
-            raise UnknownNameError("controller.presolve", self.presolve, PRESOLVE)
-        if self.on_failure not in FAILURE_POLICIES:
-            raise UnknownNameError("controller.on_failure", self.on_failure, FAILURE_POLICIES)
-        for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon"):
+        if self.cone != "exact" and self.cone_edges > MAX_CONE_EDGES:
+            raise ParameterError("controller.cone_edges", self.cone_edges, f"an integer k in [3, {MAX_CONE_EDGES}] (or cone = 'exact')")
+        for key, allowed in (("object_task", OBJECT_TASKS), ("codegen", MODES), ("terms", TERMS), ("tick", TICKS),
+                             ("on_failure", FAILURE_POLICIES)):
+            if getattr(self, key) not in allowed:
+                raise UnknownNameError(f"controller.{key}", getattr(self, key), allowed)
+        for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon", "joint_brake_acc"):
             require_positive(f"controller.{key}", getattr(self, key))
-        if self.min_normal_force < 0:
-            raise ParameterError("controller.min_normal_force", self.min_normal_force, "a force >= 0 N")
+        for key in ("kp_swing", "kd_swing", "w_swing", "w_acc", "w_force"):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ParameterError(f"controller.{key}", v, "a finite number >= 0")
         for key, n in (("kp_com", 3), ("kd_com", 3), ("kp_base", 3), ("kd_base", 3), ("kp_object", 6),
                        ("kd_object", 6), ("q_com", 6), ("q_object", 6), ("q_object_acc", 6)):
             val = getattr(self, key)
-            if not isinstance(val, (list, tuple)) or len(val) != n or any(float(x) < 0 for x in val):
-                raise ParameterError(f"controller.{key}", val, f"a list of {n} numbers >= 0")
+            if (not isinstance(val, (list, tuple)) or len(val) != n
+                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x >= 0 for x in val)):
+                raise ParameterError(f"controller.{key}", val, f"a list of {n} finite numbers >= 0")
+        self.validate_solvers()
         return self
+
+    def validate_solvers(self) -> None:
+        """The main and fallback solvers are usable here and, for the exact cone, take second-order cones;
+        the fused tick needs DAQP."""
+        from .solvers.registry import require_solver
+
+        exact = self.cone == "exact"
+        require_solver(self.solver, soc=exact)
+        if not isinstance(self.fallback_solvers, list) or not all(isinstance(n, str) for n in self.fallback_solvers):
+            raise ParameterError("controller.fallback_solvers", self.fallback_solvers, "a list of solver names, e.g. [\"clarabel\"]")
+        for name in self.fallback_solvers:
+            require_solver(name, soc=exact, key="controller.fallback_solvers")
+        if self.tick == "fused" and self.solver != "daqp":
+            raise WaiterError(f"controller.tick = 'fused' embeds DAQP in the compiled tick; controller.solver = {self.solver!r}"
+                              " needs controller.tick = 'staged' (or 'auto')")
+
+    @property
+    def fallbacks(self) -> tuple[str, ...]:
+        """The solvers re-solving a failed QP under the failure policy (none under ``hold``)."""
+        return tuple(self.fallback_solvers) if self.on_failure == "fallback" else ()

@@ -1,222 +1,312 @@
-"""The whole-body controller: robot terms -> QP data (CasADi) -> solver -> joint torques, per tick."""
+"""The whole-body controller: robot terms -> QP data (CasADi) -> solver -> joint torques, per tick.
+
+Two ways through a tick, the same QP and the same torques:
+
+- ``fused`` (``controller.tick``; the default for DAQP with compiled functions): one compiled call
+  evaluates the QP data, solves them with DAQP inside the same CasADi graph (its daqp conic) and
+  returns the torques, the QP's forces, the observer's next state and the solution's constraint
+  violation;
+- ``staged``: the compiled (or VM) QP function, then the solver's adapter
+  (:mod:`wbc.solvers`), then the torques in NumPy.
+
+A failed or inaccurate solve (violation above ``residual_tol`` of the QP's scale) never stops a run:
+under ``on_failure = "fallback"`` each of ``fallback_solvers`` re-solves the same QP data (in the
+fused path: the data the failed call wrote), then the last torques are held.
+"""
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Protocol
 
+import casadi as ca
 import numpy as np
-import pinocchio as pin
 
 from robots import ObjectSpec, Robot
 
-from .codegen import BufferedFunction
+from .codegen import BufferedFunction, daqp_link, resolve_mode
 from .cones import columns_per_contact
 from .config import ControllerConfig
+from .estimate import StateEstimate
 from .observer import MomentumObserver
 from .params import Params
-from .presolve import FixedVariables
 from .qp_builder import QPBuilder, VariableLayout
-from .references import ContactState, References
-from .robot_terms import RobotTerms
-from .robot_terms_symbolic import SymbolicRobotTerms, resolve_terms
-from .solvers import SOC_SOLVERS, QPData, Solution, SolverAdapter, make_solver
+from .references import CONTACT_BLOCKS, REFERENCE_BLOCKS, ContactState, References
+from .robot_terms import TermVector, make_robot_terms
+from .solvers import QPData, Solution, SolverAdapter, make_solver
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
     FootContacts,
     FrictionCones,
-    JointLimits,
+    JointLimitBounds,
     ObjectTask,
-    QPTerm,
+    QPTask,
     Regularization,
     Symbols,
     TickContext,
     TorqueLimits,
 )
-from .tasks.base import REFERENCE_BLOCKS
-
-STAGES = ("terms", "build", "solve", "output")
 
 
 @dataclass
-class TickOutput:
-    """Result of one tick: torques (Pinocchio joint order), QP status and forces, stage timings (s)."""
+class ControlOutput:
+    """One tick's result: torques (Pinocchio joint order), whether the QP was solved and how, the
+    QP's tray-on-object forces at the cube's vertices (4 x 3, tray frame) and ground forces (4 x 3,
+    {W}) when the controller has them, and the solve stage's wall time (s)."""
 
     tau: np.ndarray
-    status: str
-    success: bool
-    tray_forces: np.ndarray  # (4, 3) QP's tray-on-object forces at the cube vertices, tray frame
-    ground_forces: np.ndarray  # (4, 3) QP's ground reaction forces, world frame
-    solution: Solution | None
-    timings: dict[str, float] = field(default_factory=dict)
+    success: bool = True
+    status: str = "optimal"
+    tray_forces: np.ndarray | None = None
+    ground_forces: np.ndarray | None = None
+    solve_time_s: float = 0.0
+    """Wall time of the solve stage (s): the whole compiled call in the fused tick, the QP function
+    and the solver's adapter otherwise."""
+    raw_solve_time_s: float = float("nan")
+    """The solver's own time for this tick's solve as it reports it (s; nan when unknown: the fused tick)."""
+    fallback: bool = False
+    base_force_estimate: np.ndarray | None = None
+    """An estimate of an external force at the trunk ({W}), when the controller has an observer."""
+
+
+class Controller(Protocol):
+    """What the episode loop drives (see ``run_episode(controller=...)``).
+
+    ``reset(estimate)`` is called once at t = 0, ``step(estimate, refs, contact)`` every control tick
+    with this tick's :class:`~wbc.estimate.StateEstimate`, the planner's
+    :class:`~wbc.references.References` and :class:`~wbc.references.ContactState`; it returns a
+    :class:`ControlOutput` whose ``tau`` (nj torques, Pinocchio's joint order) the loop applies.
+    """
+
+    name: str
+
+    def reset(self, estimate: StateEstimate) -> None: ...
+
+    def step(self, estimate: StateEstimate, refs: References, contact: ContactState) -> ControlOutput: ...
 
 
 class WholeBodyController:
     """Build once from a :class:`ControllerConfig`, then call :meth:`step` every control tick.
 
-    ``extra_terms`` are user :class:`~wbc.tasks.QPTerm` pieces (costs or constraints) added to the
-    QP before compilation, e.g. a :class:`~wbc.tasks.PostureTask`.
+    ``terms``: the robot-term object the loop's state estimate fills (bound to the compiled function's
+    input, no copy); by default the controller makes its own. ``tasks``: user
+    :class:`~wbc.tasks.QPTask` pieces (costs or constraints) added to the QP before compilation,
+    e.g. a :class:`~wbc.tasks.PostureTask`. The robot model is not changed.
     """
 
-    def __init__(
-        self,
-        robot: Robot,
-        config: ControllerConfig | None = None,
-        obj: ObjectSpec | None = None,
-        extra_terms: list[QPTerm] | tuple[QPTerm, ...] = (),
-    ) -> None:
+    name = "wbc"
+
+    def __init__(self, robot: Robot, config: ControllerConfig | None = None, obj: ObjectSpec | None = None, *,
+                 terms: TermVector | None = None, tasks: list[QPTask] | tuple[QPTask, ...] = ()) -> None:
         t0 = time.perf_counter()
         self.config = cfg = (config or ControllerConfig()).validate()
-        self.obj = obj or ObjectSpec()
+        self.obj = obj or ObjectSpec(side=robot.object_side)
         self.robot = robot
         self.dt = 1.0 / cfg.rate_hz
         exact = cfg.cone == "exact"
-        self.solver = make_solver(cfg.solver, soc=exact)
-        names = [n.strip() for n in cfg.fallback_solver.split(",") if n.strip()] if cfg.on_failure == "fallback" else []
-        self.fallback = [make_solver(n, soc=exact) for n in names if not (exact and n not in SOC_SOLVERS)]
-        self.presolve = FixedVariables() if cfg.presolve == "fixed" else None
-        self.terms_mode = resolve_terms(cfg.terms, cfg.codegen)
-        self.terms = (SymbolicRobotTerms(robot, self.obj.side, cfg.codegen) if self.terms_mode == "symbolic"
-                      else RobotTerms(robot, self.obj.side))
-        cols = columns_per_contact(cfg.cone, cfg.cone_edges)
-        self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=cols, nj=robot.nj)
+        self.terms = terms if terms is not None else make_robot_terms(robot, cfg.terms, cfg.codegen)
+        self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=columns_per_contact(cfg.cone, cfg.cone_edges))
         builder = QPBuilder(self.layout)
-        sym = Symbols(builder, robot.nv)
+        sym = Symbols(builder, robot)
+        self.observer = MomentumObserver(cfg.observer_gain, self.dt) if cfg.observer else None
+        if self.observer is not None:
+            self.observer.build(builder, sym, robot)
         self.cones = FrictionCones(cfg.cone, cfg.cone_edges, self.obj.friction, cfg.ground_friction)
-        self.tasks: list[QPTerm] = [
+        self.tasks: list[QPTask] = [
             FloatingBaseDynamics(),
             TorqueLimits(robot.limits.effort),
-            FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing_slack, exact),
+            FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing),
             self.cones,
             CentroidalWrench(robot.mass, cfg.kp_com + cfg.kp_base, cfg.kd_com + cfg.kd_base, cfg.q_com),
             ObjectTask(cfg.object_task, self.obj.mass, self.obj.inertia, cfg.kp_object, cfg.kd_object,
                        cfg.q_object if cfg.object_task == "paper" else cfg.q_object_acc),
-            JointLimits(robot.limits, cfg.joint_limit_horizon, cfg.joint_limit_horizon, cfg.w_joint_slack),
+            JointLimitBounds(robot.limits, robot.leg_of_joint, cfg.joint_limit_horizon, cfg.joint_brake_acc),
             Regularization(cfg.w_acc, cfg.w_force),
-            *extra_terms,
+            *tasks,
         ]
         for task in self.tasks:
             task.build(builder, sym)
-        self.builder = builder
-        self.function = builder.function()
-        self.compiled = BufferedFunction(self.function, cfg.codegen)
-        self.params = Params(builder.params, self.compiled.inputs[0])
+        builder.add_linear_map("tray_forces", ca.vec(sym.F_c))
+        builder.add_linear_map("ground_forces", ca.vec(sym.F_gr))
+        self.builder, self.symbols = builder, sym
+        mode = resolve_mode(cfg.codegen)
+        self.fused = cfg.tick == "fused" or (cfg.tick == "auto" and cfg.solver == "daqp" and mode == "jit")
+        p = np.zeros(builder.n_params)
+        self.post_function = builder.post_function(self._post_outputs)
+        if self.fused:
+            self.function = builder.tick_function("daqp", {"error_on_fail": False}, self.post_function)
+            self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p], link=daqp_link())
+        else:
+            self.function = builder.qp_function()
+            self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p])
+        self._x = np.zeros(self.layout.size)
+        self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x])
+        self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
         for task in self.tasks:
             task.setup(self.params)
-        self.terms.bind(self.params)
-        self._per_tick_terms = [t for t in self.tasks if type(t).update is not QPTerm.update]
-        self._refs = {name: self.params[name] for name in REFERENCE_BLOCKS}
-        # the QP data are views of the compiled function's output buffers: evaluating it updates them
-        out = {n: self.compiled.output(n) for n in self.compiled.names_out}
-        mat = {"H", "A_eq", "A_in", "A_soc", "A_tau"}
-        out = {k: (v if k in mat else v.reshape(-1)) for k, v in out.items()}
-        self.qp = QPData(**{f: out[f] for f in QPData.__dataclass_fields__})
-        self.A_tau, self.c_tau = out["A_tau"], out["c_tau"]
-        self.observer = MomentumObserver(robot.model, cfg.observer_gain, self.dt) if cfg.observer else None
-        self._x = None
-        self.tau = np.zeros(robot.nj)
-        self._tray = np.zeros((4, 3))
-        self._ground = np.zeros((4, 3))
+        if self.observer is not None:
+            self.observer.setup(self.params)
+        self._per_tick = [t for t in self.tasks if type(t).update is not QPTask.update]
+        first = builder.params[next(iter(REFERENCE_BLOCKS))].offset
+        self._p_refs = p[first : first + sum(r * c for r, c in REFERENCE_BLOCKS.values())]
+        first = builder.params[next(iter(CONTACT_BLOCKS))].offset
+        self._p_contact = p[first : first + 12]
+        self._bind_outputs()
+        self.solver = make_solver(cfg.solver, soc=exact)
+        self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact) for n in cfg.fallbacks]
+        self._have_x = False
+        self.out = ControlOutput(self.tau, tray_forces=self.tray_forces, ground_forces=self.ground_forces,
+                                 base_force_estimate=self.obs_base_force if self.observer is not None else None)
         self.failures = 0
         self.fallbacks = 0
         self.setup_time_s = time.perf_counter() - t0
 
-    # ---------------------------------------------------------------------------------------------
-    def step(self, q: np.ndarray, v: np.ndarray, refs: References, contact: ContactState) -> TickOutput:
-        """One control tick at the Pinocchio state (q, v)."""
-        t0 = time.perf_counter()
-        terms = self.terms
-        terms.update(q, v)
-        obs = self.observer
-        if obs is not None:
-            obs.update(q, v)
-            self._refs["r_obs"][:] = obs.r
-            if not contact.stance.all():
-                self._refs["obs_swing"][:] = obs.swing_acceleration(terms.M, terms.J_feet, contact.stance).T
-        t1 = time.perf_counter()
-        self._write_references(refs, contact)
-        if self._per_tick_terms:
-            ctx = TickContext(q, v, terms, refs, contact)
-            for task in self._per_tick_terms:
-                task.update(ctx, self.params)
-        self.compiled()
-        t2 = time.perf_counter()
-        sol = self._solve(self.solver, self._x)
-        ok = self._accepted(sol)
-        if not ok and self.fallback:
-            self.fallbacks += 1
-            for backup in self.fallback:
-                sol = self._solve(backup, None)
-                ok = self._accepted(sol)
-                if ok:
-                    break
-        t3 = time.perf_counter()
-        if ok:
-            x = sol.x
-            self._x = x
-            np.clip(self.A_tau @ x + self.c_tau, -self.robot.limits.effort, self.robot.limits.effort, out=self.tau)
-            self._forces_from(x)
-            status = "optimal"
-        else:
-            self.failures += 1
-            status = sol.status if not sol.success else f"inaccurate (residual {sol.primal_residual:.2e})"
-        if obs is not None:
-            # S^T tau + J_st^T F_gr - J_c^T F_c equals M v_dot + h by (9)/(13) at the QP's optimum
-            # (the torques are the actuated rows of the same expression)
-            vdot = self._x[: self.robot.nv] if self._x is not None else np.zeros(self.robot.nv)
-            obs.record_applied(pin.rnea(self.robot.model, obs.data, q, v, vdot))
-        t4 = time.perf_counter()
-        return TickOutput(
-            self.tau, status, ok, self._tray, self._ground, sol,
-            {"terms": t1 - t0, "build": t2 - t1, "solve": t3 - t2, "output": t4 - t3},
-        )
+    # -- build ------------------------------------------------------------------------------------
+    def _post_outputs(self, maps: dict[str, ca.SX], inputs: list[ca.SX]) -> dict[str, ca.SX]:
+        """What follows from a solution x: torques (clipped to the limits), the QP's forces and the
+        observer's next integral (paper IV-C.4: the torques are the actuated rows of (9)/(13))."""
+        limit = ca.DM(self.robot.limits.effort)
+        out = {
+            "tau": ca.fmin(ca.fmax(maps["tau"], -limit), limit),
+            "tray_forces_x": maps["tray_forces"],
+            "ground_forces_x": maps["ground_forces"],
+        }
+        if self.observer is not None:
+            blk = self.builder.params["obs_int"]
+            p = inputs[1]
+            out["obs_int_next"] = p[blk.offset : blk.offset + blk.size] + self.dt * maps["obs_rate"]
+        return out
 
-    def _solve(self, solver: SolverAdapter, x0: np.ndarray | None) -> Solution:
-        """Solve this tick's QP with ``solver``, its fixed variables substituted first unless the
-        presolve is off or the adapter needs one QP size (its solution and residual are then those of
-        the full QP: the reduced QP's rows are the full rows at the fixed values)."""
-        pre = self.presolve
-        if pre is None or solver.fixed_size:
-            return solver.solve(self.qp, x0)
-        sol = solver.solve(pre.reduce(self.qp), pre.restrict(x0))
-        if sol.x is not None:
-            sol.x = pre.expand(sol.x)
-        return sol
+    def _bind_outputs(self) -> None:
+        """The QP data as views of the compiled function's output buffers (evaluating refreshes them).
+        The torques and forces a tick applies are views of the fused call's outputs (fused) or arrays
+        of their own (staged); the post function evaluates them for any other solution."""
+        o = {n: self.compiled.output(n) for n in self.compiled.names_out}
+        me = self.builder.n_eq
+        A, lba, uba = o["A"], o["lba"], o["uba"]
+        self.qp = QPData(o["H"], o["g"], A[:me], lba[:me], A[me:], lba[me:], uba[me:], o["lbz"], o["ubz"], o["A_soc"], o["b_soc"])
+        self.obs_base_force = o.get("obs_base_force", np.zeros(3))
+        self._post_out = {n: self.post.output(n) for n in self.post.names_out}
+        if self.fused:
+            self._x_out, self._violation = o["x"], o["violation"]
+            applied = {k: o[k] for k in self._post_out}
+        else:
+            applied = {k: np.zeros_like(v) for k, v in self._post_out.items()}
+        self._applied = applied
+        self.tau = applied["tau"]
+        self.tray_forces = applied["tray_forces_x"].reshape(4, 3)
+        self.ground_forces = applied["ground_forces_x"].reshape(4, 3)
+        self._obs_int = self.params["obs_int"] if self.observer is not None else None
+
+    # -- run ----------------------------------------------------------------------------------------
+    def reset(self, estimate: StateEstimate) -> None:
+        """Start at ``estimate``'s state: the observer's momentum reference, no previous solution."""
+        self._sync_terms(estimate)
+        if self.observer is not None:
+            self.observer.reset(self.params, self.terms)
+        self._have_x = False
+        self._x[:] = 0.0
+
+    def _sync_terms(self, estimate: StateEstimate) -> None:
+        if estimate.terms is not self.terms:  # a caller's own estimate: copy its terms in
+            self.terms.vector[:] = estimate.terms.vector
+
+    def step(self, estimate: StateEstimate, refs: References, contact: ContactState) -> ControlOutput:
+        """One control tick at ``estimate``'s state with the planner's references and contact mode."""
+        t0 = time.perf_counter()
+        self._sync_terms(estimate)
+        self._p_refs[:] = refs.vector
+        self._p_contact[:] = contact.packed()
+        if self._per_tick:
+            ctx = TickContext(estimate.terms, refs, contact)
+            for task in self._per_tick:
+                task.update(ctx, self.params)
+        out = self.out
+        out.fallback = False
+        if self.fused:
+            ok = self.compiled() == 0 and self._within_tolerance(float(self._violation[0]))
+            if ok:
+                self._x[:] = self._x_out
+                self._have_x = True
+                if self._obs_int is not None:
+                    self._obs_int[:] = self._applied["obs_int_next"]
+                status = "optimal"
+            else:
+                ok, status = self._fallback(Solution(None, "daqp failed in the fused tick", False, 0.0, solver="daqp"))
+        else:
+            self.compiled()
+            sol = self.solver.solve(self.qp, self._x if self._have_x else None)
+            out.raw_solve_time_s = sol.solve_time_s
+            ok, status = (True, sol.status) if self._accepted(sol) else self._fallback(sol)
+            if ok:
+                self._x[:] = sol.x
+                self._have_x = True
+                self._apply_solution()
+            else:
+                self._advance_observer()
+        if not ok:
+            self.failures += 1
+        out.success, out.status = ok, status
+        out.solve_time_s = time.perf_counter() - t0
+        return out
+
+    def _fallback(self, failed: Solution) -> tuple[bool, str]:
+        """Re-solve the same QP data with each fallback solver; on success apply that solution."""
+        if self.fallback:
+            self.fallbacks += 1
+            self.out.fallback = True
+            for backup in self.fallback:
+                sol = backup.solve(self.qp, None)
+                if self._accepted(sol):
+                    self._x[:] = sol.x
+                    self._have_x = True
+                    self._apply_solution()
+                    return True, f"{sol.status} ({backup.name} after {failed.solver}: {failed.status})"
+                failed = sol
+        if self.fused:  # hold: the torques keep their last values; the observer integrates on
+            self._advance_observer()
+        status = failed.status if not failed.success else f"inaccurate (residual {failed.primal_residual:.2e})"
+        return False, status
+
+    def _within_tolerance(self, violation: float) -> bool:
+        """A violation within ``residual_tol`` of the QP's scale (>= 1: within the tolerance itself
+        passes without computing the scale)."""
+        tol = self.config.residual_tol
+        return violation <= tol or violation <= tol * self.qp.scale()
 
     def _accepted(self, sol: Solution) -> bool:
-        """A successful solve whose constraint violation is within ``residual_tol`` of the QP's scale
-        (>= 1, so a residual within ``residual_tol`` itself passes without computing the scale)."""
-        if not sol.success:
-            return False
-        tol = self.config.residual_tol
-        return sol.primal_residual <= tol or sol.primal_residual <= tol * self.qp.scale()
+        return sol.success and self._within_tolerance(sol.primal_residual)
 
-    def _write_references(self, r: References, contact: ContactState) -> None:
-        """Copy the planners' references and the contact mode into their parameter blocks."""
-        P = self._refs
-        P["com_ref"][:, 0], P["com_ref"][:, 1], P["com_ref"][:, 2] = r.com_pos, r.com_vel, r.com_acc
-        P["base_quat_ref"][:] = r.base_quat
-        P["base_w_ref"][:, 0], P["base_w_ref"][:, 1] = r.base_omega, r.base_omega_dot
-        P["obj_ref"][:, 0], P["obj_ref"][:, 1], P["obj_ref"][:, 2] = r.obj_pos, r.obj_vel, r.obj_acc
-        P["obj_quat_ref"][:] = r.obj_quat
-        P["obj_w_ref"][:, 0], P["obj_w_ref"][:, 1] = r.obj_omega, r.obj_omega_dot
-        P["foot_pos_ref"][:] = r.foot_pos.T
-        P["foot_vel_ref"][:] = r.foot_vel.T
-        P["foot_acc_ref"][:] = r.foot_acc.T
-        P["stance"][:] = contact.stance
-        P["f_min"][:] = contact.min_normal_force
-        P["f_max"][:] = contact.max_normal_force
+    def _apply_solution(self) -> None:
+        """Torques, forces and the observer's next state at the solution in ``self._x`` (the post function)."""
+        self.post()
+        for k, v in self._post_out.items():
+            self._applied[k][:] = v
+        if self._obs_int is not None:
+            self._obs_int[:] = self._post_out["obs_int_next"]
 
-    def _forces_from(self, x: np.ndarray) -> None:
-        L, cols = self.layout, self.layout.cols
-        lam_gr = x[L.slice("lambda_gr")].reshape(4, cols)
-        lam_b = x[L.slice("lambda_b")].reshape(4, cols)
-        self._ground[:] = lam_gr @ self.cones.gen_gr.T
-        self._tray[:] = lam_b @ self.cones.gen_b.T
+    def _advance_observer(self) -> None:
+        """A tick without a new solution (the torques are held): the observer integrates with the last
+        accepted solution at this tick's terms."""
+        if self._obs_int is not None:
+            self.post()
+            self._obs_int[:] = self._post_out["obs_int_next"]
 
-    def contact_state(self, stance=None) -> ContactState:
-        """A ContactState with the configured minimum normal force on stance feet."""
+    def describe(self) -> dict:
+        """What the run summary records about the controller."""
+        return {
+            "name": self.name, "solver": self.config.solver, "tick": "fused" if self.fused else "staged",
+            "codegen": self.compiled.mode, "compile_s": self.compiled.compile_time_s, "variables": self.layout.size,
+            "rows": int(self.qp.b_eq.size + self.qp.l_in.size), "fallback_solves": self.fallbacks, "qp_failures": self.failures,
+        }
+
+    def contact_state(self, stance=None, min_normal_force: float | None = None) -> ContactState:
+        """A ContactState with a minimum normal force on the stance feet (default: 2 N)."""
+        from .references import DEFAULT_MIN_NORMAL_FORCE
+
         st = np.ones(4, dtype=bool) if stance is None else np.asarray(stance, dtype=bool)
-        return ContactState(st, np.where(st, self.config.min_normal_force, 0.0))
+        f = DEFAULT_MIN_NORMAL_FORCE if min_normal_force is None else min_normal_force
+        return ContactState(st, np.where(st, f, 0.0))

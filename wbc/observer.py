@@ -1,81 +1,71 @@
-"""Momentum-based disturbance observer (the paper's reference [33]).
+"""Momentum-based disturbance observer (the paper's reference [33]), inside the QP's graph.
 
-With p = M(q) v the generalized momentum, p_dot = tau_c + C^T v - g + tau_ext, where tau_c is the
+With p = M(q) v the generalized momentum, p_dot = tau_c + C' v - g + tau_ext, where tau_c is the
 generalized force of the applied torques and of the QP's contact forces (never the simulator's):
-tau_c = S^T tau + J_st^T F_gr - J_c^T F_c. The residual
+tau_c = S' tau + J_st' F_gr - J_c' F_c, which equals M v_dot + h at the QP's optimum ((9)/(13):
+the torques are the actuated rows of the same expression). With h = C v + g and dM/dt = C + C',
+the integrand tau_c + C' v - g + r is M v_dot + dM/dt v + r, and the residual
 
-    r(t) = K_O ( p(t) - p(0) - int_0^t (tau_c + C^T v - g + r) ds )
+    r(t) = K_O ( p(t) - p(0) - int_0^t (M v_dot + dM/dt v + r) ds )
 
 follows tau_ext as a first-order filter of bandwidth K_O. It is mapped to forces at the four feet
-F_hat (least squares on J_feet^T F_hat = r), split into stance (F_hat_st, used in the CoM cost (7))
-and swing (F_hat_sw, used in the swing command (14)).
+F_hat (least squares on J_feet' F_hat = r), split into stance (F_hat_st, used in the CoM cost (7))
+and swing (F_hat_sw, used in the swing command (14) through J_sw M_c^-1 P J_sw' F_hat_sw).
+
+Everything is a CasADi expression of the robot terms and three parameter blocks (``obs_gain``,
+``obs_p0`` = p(0), ``obs_int`` = the integral so far); the controller advances ``obs_int`` after
+each solve with the affine map ``obs_rate`` (M v_dot + dM/dt v + r) at the solution.
+
+The swing term is evaluated without forming P or M_c: with Lambda^-1 = J M^-1 J' (all feet) and D
+the stance rows, J_sw M_c^-1 P J_sw' f equals the swing rows of Lambda^-1 (f + D l), where l solves
+(D Lambda^-1 D + I - D) l = -D Lambda^-1 f (the stance feet's reaction that keeps them still); M^-1
+goes through the kinematic tree's fill-free L'L factorization (:func:`wbc.symbolic.tree_ltl`).
 """
 
 from __future__ import annotations
 
+import casadi as ca
 import numpy as np
-import pinocchio as pin
+
+from .symbolic import solve_lower_transposed, spd_solve, tree_ltl
 
 
 class MomentumObserver:
-    def __init__(self, model: pin.Model, gain: float, dt: float) -> None:
-        self.model = model
-        self.data = model.createData()
-        self.K = gain
-        self.dt = dt
-        self.r = np.zeros(model.nv)
-        self._integral = np.zeros(model.nv)
-        self._p0: np.ndarray | None = None
-        self._prev = np.zeros(model.nv)  # tau_c + C^T v - g + r of the previous tick
-        self._beta = np.zeros(model.nv)
-        self._zero = np.zeros(model.nv)
-        self._eye = np.eye(model.nv)
-        self._swing = np.zeros((4, 3))
-        self._M = np.zeros((model.nv, model.nv))
-        self._lower = np.tril_indices(model.nv, -1)
+    """Builds the observer's expressions into :class:`~wbc.tasks.base.Symbols` (``F_ext``,
+    ``obs_swing``), the map ``obs_rate`` and the output ``obs_base_force`` (the residual's base
+    linear part as a force in {W}, a push on the trunk's origin)."""
 
-    def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Advance to the state (q, v): integrate the previous tick's terms and recompute r.
+    def __init__(self, gain: float, dt: float) -> None:
+        self.gain, self.dt = gain, dt
 
-        F_hat (the least-squares map of r to the feet) is evaluated inside the compiled QP function.
-        """
-        g = pin.computeGeneralizedGravity(self.model, self.data, q)
-        p = pin.rnea(self.model, self.data, q, self._zero, v) - g  # M v
-        if self._p0 is None:
-            self._p0 = p.copy()
-        else:
-            self._integral += self._prev * self.dt
-        self.r[:] = self.K * (p - self._p0 - self._integral)
-        C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
-        self._beta[:] = C.T @ v - g
+    def build(self, qp, sym, robot) -> None:
+        t = sym.t
+        K, p0, integral = qp.param("obs_gain"), qp.param("obs_p0", sym.nv), qp.param("obs_int", sym.nv)
+        v = t["v"]
+        r = K * (ca.mtimes(sym.M, v) - p0 - integral)
+        J = sym.J_feet
+        JJt = ca.mtimes(J, J.T) + 1e-9 * ca.SX.eye(3 * sym.n_feet)
+        F_hat = spd_solve(JJt, ca.mtimes(J, r))
+        sym.F_ext = ca.reshape(F_hat, 3, sym.n_feet)
+        # the swing term of (14): the swing feet's acceleration caused by their estimated forces, with
+        # the stance feet held still
+        L = tree_ltl(sym.M, robot.dof_parent)  # M = L' L, so J M^-1 J' = Z' Z with L' Z = J'
+        Z = solve_lower_transposed(L, J.T)
+        Linv = ca.mtimes(Z.T, Z)
+        d = ca.vec(ca.repmat(sym.stance.T, 3, 1))
+        f_sw = (1.0 - d) * F_hat
+        S = ca.diag(d) @ Linv @ ca.diag(d) + ca.diag(1.0 - d)
+        lam = spd_solve(S, -d * ca.mtimes(Linv, f_sw))
+        a = ca.mtimes(Linv, f_sw + d * lam)
+        sym.obs_swing = ca.reshape((1.0 - d) * a, 3, sym.n_feet)
+        qp.add_linear_map("obs_rate", ca.mtimes(sym.M, sym.v_dot) + t["Mdot_v"] + r)
+        qp.add_output("obs_base_force", ca.mtimes(t["R_base"], r[:3]))
 
-    def record_applied(self, tau_contacts_and_joints: np.ndarray) -> None:
-        """Store tau_c (S^T tau + J_st^T F_gr - J_c^T F_c) applied from this tick to the next."""
-        self._prev[:] = tau_contacts_and_joints + self._beta + self.r
+    def setup(self, params) -> None:
+        params["obs_gain"][:] = self.gain
 
-    def base_force_world(self, R_base: np.ndarray) -> np.ndarray:
-        """The residual's base linear part as a force in {W} (a push on the trunk's origin)."""
-        return R_base @ self.r[:3]
-
-    def swing_acceleration(self, M: np.ndarray, J_feet: np.ndarray, stance: np.ndarray) -> np.ndarray:
-        """The observer term J_sw M_c^-1 P J_sw^T F_hat_sw of (14), per foot (4 x 3), zeros in stance.
-
-        F_hat solves J_feet^T F_hat = r in the least-squares sense (normal equations, J_feet has full
-        row rank), P = I - J_st^+ J_st projects onto the stance constraints' null space and
-        M_c = P M + I - P is the constraint-consistent inertia. ``M`` holds crba's upper triangle.
-        """
-        out = self._swing
-        out[:] = 0.0
-        if stance.all():
-            return out
-        Mf = self._M
-        Mf[:] = M
-        Mf[self._lower] = M.T[self._lower]  # the upper triangle mirrored
-        M = Mf
-        rows_st = np.repeat(stance, 3)
-        f_sw = np.linalg.solve(J_feet @ J_feet.T, J_feet @ self.r)[~rows_st]
-        J_st, J_sw = J_feet[rows_st], J_feet[~rows_st]
-        P = self._eye - J_st.T @ np.linalg.solve(J_st @ J_st.T, J_st) if J_st.shape[0] else self._eye
-        Mc = P @ M + self._eye - P
-        out[~stance] = (J_sw @ np.linalg.solve(Mc, P @ (J_sw.T @ f_sw))).reshape(-1, 3)
-        return out
+    def reset(self, params, terms) -> None:
+        """Start the integral at the state of ``terms``: p(0) = M v, r = 0."""
+        M = np.triu(terms.M) + np.triu(terms.M, 1).T
+        params["obs_p0"][:] = M @ terms.v
+        params["obs_int"][:] = 0.0

@@ -1,17 +1,21 @@
-"""Robot terms of the QP, evaluated numerically by Pinocchio once per tick, straight into the QP's
-parameter vector (the arrays below are views into it once :meth:`RobotTerms.bind` is called).
+"""Robot terms: everything the QP and the planners need about the robot at one state (q, v).
+
+Computed once per control tick by the episode loop (the state estimate) and read by the planner and
+the controller; the controller's compiled QP function reads :attr:`RobotTerms.vector` in place.
+Two backends fill the same blocks: :class:`RobotTerms` (Pinocchio, numerically) and
+:class:`wbc.robot_terms_symbolic.SymbolicRobotTerms` (CasADi expressions of (q, v), compiled).
 
 Conventions (Pinocchio's): v = [v_B; omega_B; q_dot] with the base twist in the base frame.
-- ``M`` (nv x nv; upper triangle as crba fills it, symmetrised in CasADi), ``h`` = C v + g:
-  the dynamics (3)/(9).
+- ``M`` (nv x nv; its upper triangle is what counts, as crba fills it), ``h`` = C v + g: the
+  dynamics (3)/(9); ``Mdot_v`` = dM/dt v = (C + C') v, for the momentum observer.
 - ``J_feet`` (3 per foot x nv, world-aligned linear Jacobians of the foot contact points) and
-  ``drift_feet`` = J_dot v, the classical accelerations with zero v_dot (forward kinematics with
-  a = 0, then the frame's classical acceleration): (10), (14).
+  ``drift_feet`` = J_dot v, the classical accelerations with zero v_dot: (10), (14).
 - ``J_obj`` (6 x nv, LOCAL Jacobian of the object CoM frame {B}, rigidly attached to the tray),
   ``drift_obj`` (its spatial acceleration with zero v_dot, LOCAL), ``V_obj`` its body twist:
-  (1), (11). J_c^T F_c for the vertex forces is J_obj^T G F_c.
+  (1), (11). J_c' F_c for the vertex forces is J_obj' G F_c.
 - CoM position/velocity and the composite rigid-body inertia about the CoM (ccrba), base rotation
-  and world angular velocity, feet positions/velocities, {B}'s pose: (7), (8), (14).
+  and world angular velocity, feet positions/velocities, {B}'s pose, and the state itself: (7), (8),
+  (14).
 """
 
 from __future__ import annotations
@@ -25,9 +29,10 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL
 
 TERM_BLOCKS = {
-    # name: shape (rows, cols)
+    # name: shape (rows, cols); "nv" and "nj" stand for the robot's sizes
     "M": ("nv", "nv"),
     "h": ("nv", 1),
+    "Mdot_v": ("nv", 1),
     "J_feet": (12, "nv"),
     "drift_feet": (12, 1),
     "J_obj": (6, "nv"),
@@ -42,50 +47,67 @@ TERM_BLOCKS = {
     "I_com": (3, 3),
     "R_base": (3, 3),
     "omega_base": (3, 1),
+    "v": ("nv", 1),
     "q_j": ("nj", 1),
     "v_j": ("nj", 1),
 }
-"""Parameter blocks filled by :class:`RobotTerms` (declared by :class:`wbc.tasks.Symbols`)."""
+"""The blocks of the robot-term vector, in order, each stored column-major (as CasADi reads it)."""
+TERMS = ("auto", "numeric", "symbolic")
 
 
-class RobotTerms:
-    """Pinocchio evaluation of everything the QP needs about the robot, written in place."""
+def term_shapes(nv: int) -> dict[str, tuple[int, int]]:
+    """TERM_BLOCKS with the robot's sizes filled in."""
+    sizes = {"nv": nv, "nj": nv - 6}
+    return {name: (sizes.get(r, r), sizes.get(c, c)) for name, (r, c) in TERM_BLOCKS.items()}
 
-    backend = "pinocchio (numeric)"
+
+class TermVector:
+    """The robot-term vector and a named, writable (rows, cols) view of each block."""
+
+    def __init__(self, nv: int) -> None:
+        self.shapes = term_shapes(nv)
+        self.offsets: dict[str, int] = {}
+        size = 0
+        for name, (r, c) in self.shapes.items():
+            self.offsets[name] = size
+            size += r * c
+        self.vector = np.zeros(size)
+        for name, (r, c) in self.shapes.items():
+            flat = self.vector[self.offsets[name] : self.offsets[name] + r * c]
+            setattr(self, name, flat if c == 1 else flat.reshape(c, r).T)
+
+    @property
+    def feet(self) -> np.ndarray:
+        """Foot contact points (4 x 3, one row per foot): a view, no copy."""
+        return self.p_feet.T
+
+
+class RobotTerms(TermVector):
+    """Pinocchio's evaluation of every block at (q, v), written in place into :attr:`vector`."""
+
+    mode = "numeric"
+    backend = "pinocchio"
     compile_time_s = 0.0
 
-    def __init__(self, robot: Robot, object_side: float) -> None:
+    def __init__(self, robot: Robot) -> None:
+        super().__init__(robot.nv)
         self.robot = robot
         self.model = robot.model
-        robot.add_object_frame(object_side)
         self.data = robot.model.createData()
-        self.half_side = object_side / 2.0
         self.foot_ids = [robot.frame_ids[f] for f in FOOT_FRAMES]
         self.obj_id = robot.frame_ids[OBJECT_FRAME]
         self._zero_a = np.zeros(robot.nv)
-        self.mass = robot.mass
-        s = self.half_side
-        self.vertices_B = np.array([[s, s, -s], [-s, s, -s], [-s, -s, -s], [s, -s, -s]])
-        """The cube's bottom vertices (the tray contact points) in {B}: (+-d/2, +-d/2, -d/2)."""
-        sizes = {"nv": robot.nv, "nj": robot.nj}
-        for name, (r, c) in TERM_BLOCKS.items():
-            r, c = sizes.get(r, r), sizes.get(c, c)
-            setattr(self, name, np.zeros((r, c)) if c != 1 else np.zeros(r))
-
-    def bind(self, params) -> None:
-        """Make every term array a view into the QP's parameter vector (no copy per tick)."""
-        for name in TERM_BLOCKS:
-            setattr(self, name, params[name])
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Evaluate all terms at (q, v)."""
         m, d = self.model, self.data
-        pin.crba(m, d, q)
-        self.M[:] = d.M
+        self.M[:] = pin.crba(m, d, q)
         self.h[:] = pin.nonLinearEffects(m, d, q, v)
+        C = pin.computeCoriolisMatrix(m, d, q, v)
+        self.Mdot_v[:] = C @ v + C.T @ v
         pin.ccrba(m, d, q, v)
         self.com[:] = d.com[0]
-        self.vcom[:] = d.hg.linear / self.mass  # ccrba fills hg, not vcom
+        self.vcom[:] = d.hg.linear / self.robot.mass  # ccrba fills hg, not vcom
         self.I_com[:] = d.Ig.inertia
         pin.computeJointJacobians(m, d, q)
         pin.forwardKinematics(m, d, q, v, self._zero_a)
@@ -105,5 +127,25 @@ class RobotTerms:
         self.p_obj[:] = M_obj.translation
         self.R_base[:] = d.oMi[1].rotation
         self.omega_base[:] = self.R_base @ v[3:6]
+        self.v[:] = v
         self.q_j[:] = q[7:]
         self.v_j[:] = v[6:]
+
+
+def resolve_terms(terms: str, codegen: str) -> str:
+    """``controller.terms`` -> "numeric" | "symbolic" (``auto``: symbolic when compiled and available)."""
+    if terms != "auto":
+        return terms
+    from .codegen import resolve_mode
+    from .robot_terms_symbolic import has_symbolic_library
+
+    return "symbolic" if resolve_mode(codegen) == "jit" and has_symbolic_library() else "numeric"
+
+
+def make_robot_terms(robot: Robot, terms: str = "auto", codegen: str = "auto") -> "RobotTerms":
+    """The robot-term backend of ``controller.terms`` / ``controller.codegen`` for ``robot``."""
+    if resolve_terms(terms, codegen) == "symbolic":
+        from .robot_terms_symbolic import SymbolicRobotTerms
+
+        return SymbolicRobotTerms(robot, codegen)
+    return RobotTerms(robot)

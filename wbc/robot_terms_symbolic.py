@@ -33,8 +33,8 @@ import pinocchio as pin
 
 from robots import FOOT_FRAMES, OBJECT_FRAME, Robot
 
-from .codegen import BufferedFunction, c_compiler
-from .robot_terms import TERM_BLOCKS
+from .codegen import BufferedFunction
+from .robot_terms import TERM_BLOCKS, TermVector
 from .symbolic import quat_wxyz_to_matrix
 
 log = logging.getLogger(__name__)
@@ -46,21 +46,14 @@ def available_backend() -> str:
     """The symbolic library used: ``pinocchio.casadi`` when importable, else ``adam``."""
     if _has_pinocchio_casadi():
         return "pinocchio.casadi"
-    if not _has_library():
+    if not has_symbolic_library():
         raise ImportError("controller.terms = 'symbolic' needs pinocchio.casadi or adam-robotics[casadi] "
                           "(pip install 'adam-robotics[casadi]')")
     return "adam"
 
 
-def resolve_terms(terms: str, codegen: str) -> str:
-    """``controller.terms`` -> "numeric" | "symbolic" (``auto``: symbolic when compiled and available)."""
-    if terms != "auto":
-        return terms
-    compiled = codegen == "jit" or (codegen == "auto" and c_compiler() is not None)
-    return "symbolic" if compiled and _has_library() else "numeric"
-
-
-def _has_library() -> bool:
+def has_symbolic_library() -> bool:
+    """Whether pinocchio.casadi or adam can build the symbolic terms here."""
     return _has_pinocchio_casadi() or importlib.util.find_spec("adam") is not None
 
 
@@ -197,52 +190,48 @@ def _pinocchio_casadi_blocks(robot: Robot, q: ca.SX, v: ca.SX) -> dict[str, ca.S
     return out
 
 
-def build_terms_function(robot: Robot, object_side: float, backend: str | None = None) -> tuple[ca.Function, str]:
+def mass_matrix_rate(M: ca.SX, q: ca.SX, v: ca.SX) -> ca.SX:
+    """dM/dt v for the mass matrix expression M(q): the directional derivative of M(q) w along the
+    joint rates (w = v held fixed). In the body-fixed base velocity M depends on the joints only,
+    so the base's part of q (position, quaternion) moves nothing."""
+    w = ca.SX.sym("w", v.numel())
+    q_dot = ca.vertcat(ca.SX.zeros(7), v[6:])
+    Mdot_w = ca.jtimes(ca.mtimes(M, w), q, q_dot)
+    return ca.substitute(Mdot_w, w, v)
+
+
+def build_terms_function(robot: Robot, backend: str | None = None) -> tuple[ca.Function, str]:
     """``robot_terms(q, v) -> terms``: the blocks of TERM_BLOCKS, each column-major, concatenated in order."""
     backend = backend or available_backend()
     if backend not in BACKENDS:
         raise ValueError(f"symbolic backend {backend!r} is not one of {BACKENDS}")
-    robot.add_object_frame(object_side)
     q, v = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv)
     blocks = (_pinocchio_casadi_blocks if backend == "pinocchio.casadi" else _adam_blocks)(robot, q, v)
     R_base = base_rotation(q)
-    blocks.update(R_base=R_base, omega_base=ca.mtimes(R_base, v[3:6]), q_j=q[7:], v_j=v[6:])
+    blocks.update(R_base=R_base, omega_base=ca.mtimes(R_base, v[3:6]), v=v, q_j=q[7:], v_j=v[6:],
+                  Mdot_v=mass_matrix_rate(ca.SX(blocks["M"]), q, v))
     terms = ca.vertcat(*[ca.vec(ca.SX(blocks[name])) for name in TERM_BLOCKS])
-    return ca.Function("robot_terms", [q, v], [ca.cse(terms)], ["q", "v"], ["terms"]), backend
+    return ca.Function("robot_terms", [q, v], [ca.densify(ca.cse(terms))], ["q", "v"], ["terms"]), backend
 
 
-class SymbolicRobotTerms:
-    """Drop-in for :class:`~wbc.robot_terms.RobotTerms`: the terms from a compiled CasADi function.
+class SymbolicRobotTerms(TermVector):
+    """The terms from a compiled CasADi function of (q, v): the same blocks and :attr:`vector` layout
+    as :class:`~wbc.robot_terms.RobotTerms`; the function writes straight into :attr:`vector`."""
 
-    After :meth:`bind`, :meth:`update` writes the function's output straight into the robot-term
-    part of the QP's parameter vector (the first blocks of p, in TERM_BLOCKS order).
-    """
+    mode = "symbolic"
 
-    def __init__(self, robot: Robot, object_side: float, codegen: str = "auto") -> None:
+    def __init__(self, robot: Robot, codegen: str = "auto") -> None:
+        super().__init__(robot.nv)
         self.robot = robot
-        self.function, name = build_terms_function(robot, object_side)
+        self.function, name = build_terms_function(robot)
         self.backend = describe_backend(name)
         log.info("symbolic robot terms from %s", self.backend)
-        self.compiled = BufferedFunction(self.function, codegen)
+        self.compiled = BufferedFunction(self.function, codegen, outputs=[self.vector])
         self.compile_time_s = self.compiled.compile_time_s
         self._q, self._v = self.compiled.inputs
-        self._out = np.ravel(self.compiled.outputs[0])
-        self._dest: np.ndarray | None = None
-
-    def bind(self, params) -> None:
-        """Views of every block, and the destination slice of p (the term blocks must come first, contiguous)."""
-        offset = 0
-        for name in TERM_BLOCKS:
-            blk = params.blocks[name]
-            if blk.offset != offset:
-                raise RuntimeError(f"robot-term block {name!r} is not contiguous in the QP parameters")
-            offset += blk.size
-            setattr(self, name, params[name])
-        self._dest = params.vector[:offset]
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Evaluate all terms at (q, v) into the bound parameter vector."""
+        """Evaluate all terms at (q, v) into :attr:`vector`."""
         self._q[:] = q
         self._v[:] = v
         self.compiled()
-        self._dest[:] = self._out

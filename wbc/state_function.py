@@ -1,15 +1,14 @@
 """The controller's QP assembly as one CasADi function of the robot state, and its C export.
 
-``wbc_qp_state(q, v, p) -> (H, g, A_eq, b_eq, A_in, l_in, u_in, lbz, ubz, A_soc, b_soc, A_tau, c_tau)``
+``wbc_qp_state(q, v, p) -> (H, g, A, lba, uba, lbz, ubz, A_soc, b_soc, A_tau, c_tau, ...)``
 composes the symbolic robot terms (:mod:`wbc.robot_terms_symbolic`) with the QP function of
 :mod:`wbc.qp_builder` (paper (4)-(14)): q and v are Pinocchio's (q = [p_W; quaternion x, y, z, w;
-joints], v = [v_B; omega_B; q_dot]), p the QP parameters that are not robot terms (references,
-contact mode, gains, cone edges, object data), laid out as :func:`parameter_layout` lists. One
-graph from state to QP data: differentiable, and exportable as self-contained C by :func:`export_c`.
+joints], v = [v_B; omega_B; q_dot]), p the QP parameters (references, contact mode, gains, cone
+edges, object data, the observer's state), laid out as :func:`parameter_layout` lists. One graph
+from state to QP data: differentiable, and exportable as self-contained C by :func:`export_c`.
 
-At run time the controller evaluates the same graph in two compiled stages (terms, then QP data)
-because the momentum observer, an estimator outside the QP, needs M and the feet Jacobians of the
-tick between them; the test suite checks that both give the same QP data.
+At run time the same two pieces are two compiled calls, because the planner reads the robot terms
+(the state estimate) between them; the test suite checks that both give the same QP data.
 """
 
 from __future__ import annotations
@@ -21,17 +20,12 @@ from typing import TYPE_CHECKING
 import casadi as ca
 
 from .codegen import generate_c
-from .robot_terms import TERM_BLOCKS
 from .robot_terms_symbolic import SymbolicRobotTerms, build_terms_function, describe_backend
 
 if TYPE_CHECKING:  # pragma: no cover
     from .controller import WholeBodyController
 
 STATE_FUNCTION = "wbc_qp_state"
-
-
-def _n_term_entries(ctrl: "WholeBodyController") -> int:
-    return sum(ctrl.builder.params[name].size for name in TERM_BLOCKS)
 
 
 def state_qp_function(ctrl: "WholeBodyController") -> ca.Function:
@@ -43,24 +37,20 @@ def _state_qp_function(ctrl: "WholeBodyController") -> tuple[ca.Function, str]:
     if isinstance(ctrl.terms, SymbolicRobotTerms):
         terms_fn, backend = ctrl.terms.function, ctrl.terms.backend
     else:
-        terms_fn, name = build_terms_function(ctrl.robot, ctrl.obj.side)
+        terms_fn, name = build_terms_function(ctrl.robot)
         backend = describe_backend(name)
-    n_terms = _n_term_entries(ctrl)
+    qp = ctrl.builder.qp_function(maps=True)
     q = ca.MX.sym("q", ctrl.robot.nq)
     v = ca.MX.sym("v", ctrl.robot.nv)
-    p = ca.MX.sym("p", ctrl.builder.n_params - n_terms)
-    outs = ctrl.function(ca.vertcat(terms_fn(q, v), p))
-    names = [ctrl.function.name_out(i) for i in range(ctrl.function.n_out())]
+    p = ca.MX.sym("p", ctrl.builder.n_params)
+    outs = qp(terms_fn(q, v), p)
+    names = [qp.name_out(i) for i in range(qp.n_out())]
     return ca.Function(STATE_FUNCTION, [q, v, p], outs, ["q", "v", "p"], names), backend
 
 
 def parameter_layout(ctrl: "WholeBodyController") -> list[dict]:
     """The blocks of p (input 3 of ``wbc_qp_state``): name, offset, rows, cols (column-major)."""
-    n_terms = _n_term_entries(ctrl)
-    return [
-        {"name": b.name, "offset": b.offset - n_terms, "rows": b.shape[0], "cols": b.shape[1]}
-        for b in ctrl.builder.params.values() if b.name not in TERM_BLOCKS
-    ]
+    return [{"name": b.name, "offset": b.offset, "rows": b.shape[0], "cols": b.shape[1]} for b in ctrl.builder.params.values()]
 
 
 def export_c(ctrl: "WholeBodyController", out: str | Path) -> dict[str, Path]:
@@ -71,8 +61,7 @@ def export_c(ctrl: "WholeBodyController", out: str | Path) -> dict[str, Path]:
     f, backend = _state_qp_function(ctrl)
     src = generate_c(f, out)
     layout = parameter_layout(ctrl)
-    n_terms = _n_term_entries(ctrl)
-    p_now = ctrl.params.vector[n_terms:].tolist()
+    p_now = ctrl.params.vector.tolist()
     meta = {
         "function": STATE_FUNCTION,
         "robot_terms": backend,
@@ -82,6 +71,7 @@ def export_c(ctrl: "WholeBodyController", out: str | Path) -> dict[str, Path]:
         "joint_order": list(ctrl.robot.joint_names),
         "parameters": layout,
         "parameter_values": p_now,
+        "equality_rows": ctrl.builder.n_eq,
         "controller": {k: getattr(ctrl.config, k) for k in ("solver", "cone", "cone_edges", "object_task")},
         "object": {"mass": ctrl.obj.mass, "friction": ctrl.obj.friction, "side": ctrl.obj.side},
     }
@@ -116,13 +106,17 @@ CasADi's C API (declared in `wbc_qp_state.h`):
 Inputs: `q` ({ins['q']}: base position in the world, base quaternion x, y, z, w, joints in the
 order of `joint_order` in `wbc_qp_state.json`), `v` ({ins['v']}: base linear and angular velocity
 in the base frame, joint velocities), `p` ({ins['p']}: the parameter blocks below; the values at
-export time are `parameter_values`). The references (`*_ref`), the contact mode (`stance`, `f_min`,
-`f_max`) and the momentum observer's terms (`r_obs`, `obs_swing`; zeros without an observer) change
-every tick; the other blocks are gains, weights, cone edges and object data, constant in a run.
+export time are `parameter_values`). The references (`*_ref`) and the contact mode (`stance`, `f_min`,
+`f_max`) change every tick; `obs_p0` and `obs_int` are the momentum observer's state (see `obs_rate`
+below; absent without an observer); the other blocks are gains, weights, cone edges and object
+data, constant in a run.
 
-The QP: minimise 1/2 z'Hz + g'z subject to A_eq z = b_eq, l_in <= A_in z <= u_in,
-lbz <= z <= ubz (and, for the exact cone, (A_soc z - b_soc) in 3-D second-order cones (t, x),
-||x|| <= t); the joint torques are A_tau z + c_tau at the solution. The blocks of z are `decision_vector`.
+The QP: minimise 1/2 z'Hz + g'z subject to lba <= A z <= uba (the first `equality_rows` rows are
+equalities, lba = uba), lbz <= z <= ubz (and, for the exact cone, (A_soc z - b_soc) in 3-D
+second-order cones (t, x), ||x|| <= t); the joint torques are A_tau z + c_tau at the solution, the
+QP's tray and ground forces A_tray_forces z + c_tray_forces and A_ground_forces z + c_ground_forces,
+and the observer's integral advances by dt (A_obs_rate z + c_obs_rate). The blocks of z are
+`decision_vector`.
 
 | output | name | size |
 |---|---|---|

@@ -1,11 +1,17 @@
-"""The shapes every solver adapter shares: :class:`QPData` in, :class:`Solution` out."""
+"""The shapes every solver adapter shares: :class:`QPData` in, :class:`Solution` out, and the
+adapters' common tail (timing, errors, finiteness, residual) written once in :meth:`SolverAdapter.solve`."""
 
 from __future__ import annotations
 
+import time
+import warnings
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from ..quiet import quiet_if
+
 
 @dataclass
 class QPData:
@@ -67,7 +73,8 @@ class QPData:
 
 @dataclass
 class Solution:
-    """What every adapter returns."""
+    """What every adapter returns. ``duals`` are the backend's multipliers when it reports them
+    (bounds first, then the rows, in the backend's own sign convention)."""
 
     x: np.ndarray | None
     status: str
@@ -75,19 +82,62 @@ class Solution:
     solve_time_s: float
     iterations: int = -1
     primal_residual: float = float("nan")
-    dual_residual: float = float("nan")
     solver: str = ""
+    duals: np.ndarray | None = None
+
+
+@dataclass
+class RawResult:
+    """What a backend's :meth:`SolverAdapter._solve` reports; the adapter base turns it into a Solution."""
+
+    x: np.ndarray | None
+    ok: bool
+    status: str
+    solve_time_s: float | None = None
+    iterations: int = -1
+    duals: np.ndarray | None = None
 
 
 class SolverAdapter(ABC):
-    """One backend family. ``solve`` never raises on a failed solve: it reports it in the Solution."""
+    """One backend family. :meth:`solve` never raises on a failed solve: it reports it in the Solution.
+
+    Capabilities are class attributes: ``supports_soc`` (second-order cones), ``supports_warm_start``
+    (the previous solution is used), ``noisy`` (prints from C: silenced around the call).
+    """
 
     name: str = ""
     supports_soc: bool = False
     supports_warm_start: bool = False
-    fixed_size: bool = False
-    """True when the adapter is built for one QP size (it then gets the QP with every variable)."""
+    noisy: bool = False
 
     @abstractmethod
-    def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution: ...
+    def _solve(self, qp: QPData, x0: np.ndarray | None) -> RawResult: ...
 
+    def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
+        t0 = time.perf_counter()
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                with quiet_if(self.noisy):
+                    raw = self._solve(qp, x0 if self.supports_warm_start else None)
+        except Exception as exc:  # a backend error is a failed solve, never a crash
+            return Solution(None, f"error: {type(exc).__name__}: {exc}", False, time.perf_counter() - t0, solver=self.name)
+        elapsed = time.perf_counter() - t0
+        x = None if raw.x is None else np.asarray(raw.x, dtype=float)
+        ok = raw.ok and x is not None and bool(np.all(np.isfinite(x)))
+        if ok:
+            status = raw.status or "optimal"
+        elif raw.ok:
+            status = "no finite solution"
+        else:
+            status = raw.status or "failed"
+        return Solution(
+            x if ok else None,
+            status,
+            ok,
+            float(raw.solve_time_s) if raw.solve_time_s else elapsed,
+            iterations=raw.iterations,
+            primal_residual=qp.primal_residual(x) if ok else float("inf"),
+            solver=self.name,
+            duals=raw.duals if ok else None,
+        )

@@ -1,16 +1,13 @@
-"""Adapter for every qpsolvers backend (daqp, piqp, proxqp, osqp, quadprog, clarabel, highs, ...)."""
+"""Adapter for every qpsolvers backend (piqp, proxqp, osqp, quadprog, highs, ...)."""
 
 from __future__ import annotations
-
-import time
-import warnings
 
 import numpy as np
 import qpsolvers
 import scipy.sparse as sp
 
-from ..quiet import quiet_if
-from .base import QPData, Solution, SolverAdapter
+from .base import QPData, RawResult, SolverAdapter
+from .rows import equalities_first, fixed_as_equalities, one_sided
 
 # Backends whose qpsolvers interface uses the initial guess.
 WARM_STARTED = {"osqp", "proxqp", "piqp", "highs", "qpalm", "gurobi", "mosek", "scs"}
@@ -26,65 +23,35 @@ OPTIONS = {
 }
 
 
+def to_qpsolvers_problem(qp: QPData) -> qpsolvers.Problem:
+    """The QP in qpsolvers' form: rows with equal sides and fixed variables (lb = ub) as equality
+    rows, the other two-sided rows as G x <= h (infinite sides dropped)."""
+    qp = equalities_first(qp)
+    G, h = one_sided(qp.A_in, qp.l_in, qp.u_in)
+    A, b, lb, ub = fixed_as_equalities(qp)
+    return qpsolvers.Problem(np.ascontiguousarray(qp.H), qp.g, G, h, A if b.size else None, b if b.size else None, lb, ub)
+
+
 class QpsolversAdapter(SolverAdapter):
-    """l <= A_in z <= u becomes G z <= h (finite sides only); bounds pass as lb/ub."""
+    """The QP through :func:`qpsolvers.solve_problem` with the backend's name."""
 
     def __init__(self, backend: str) -> None:
         self.name = backend
         self.backend = backend
         self.supports_warm_start = backend in WARM_STARTED
+        self.noisy = backend in NOISY
         self.options = OPTIONS.get(backend, {})
         self.sparse = backend in qpsolvers.sparse_solvers and backend not in qpsolvers.dense_solvers
 
-    def solve(self, qp: QPData, x0: np.ndarray | None = None) -> Solution:
+    def _solve(self, qp: QPData, x0: np.ndarray | None) -> RawResult:
         problem = to_qpsolvers_problem(qp)
         if self.sparse:
             problem.P, problem.G = sp.csc_matrix(problem.P), sp.csc_matrix(problem.G)
             problem.A = sp.csc_matrix(problem.A) if problem.A is not None else None
-        t0 = time.perf_counter()
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                with quiet_if(self.backend in NOISY):
-                    init = x0 if self.supports_warm_start else None
-                    sol = qpsolvers.solve_problem(problem, solver=self.backend, initvals=init, **self.options)
-        except Exception as exc:  # a backend error is a failed solve, never a crash
-            return Solution(None, f"error: {type(exc).__name__}: {exc}", False, time.perf_counter() - t0, solver=self.name)
-        elapsed = time.perf_counter() - t0
-        found = bool(sol.found) and sol.x is not None and bool(np.all(np.isfinite(sol.x)))
-        solve_time = getattr(sol, "solve_time", None) or elapsed
-        return Solution(
-            sol.x if found else None,
-            "optimal" if found else "failed",
-            found,
-            float(solve_time),
-            iterations=_iterations(sol.extras or {}),
-            primal_residual=qp.primal_residual(sol.x) if found else float("inf"),
-            dual_residual=_dual_residual(sol) if found else float("nan"),
-            solver=self.name,
-        )
-
-
-def to_qpsolvers_problem(qp: QPData) -> qpsolvers.Problem:
-    """The QP in qpsolvers' form: two-sided rows split into G x <= h (infinite sides dropped);
-    fixed variables (lb = ub, e.g. a swinging foot's force) become equality rows, because two
-    opposite bounds on one variable are degenerate for several active-set back ends (quadprog)."""
-    up, lo = np.isfinite(qp.u_in), np.isfinite(qp.l_in)
-    G = np.vstack([qp.A_in[up], -qp.A_in[lo]])
-    h = np.concatenate([qp.u_in[up], -qp.l_in[lo]])
-    fixed = qp.lbz == qp.ubz
-    A = np.vstack([qp.A_eq, np.eye(qp.n)[fixed]])
-    b = np.concatenate([qp.b_eq, qp.lbz[fixed]])
-    lb = np.where(fixed, -np.inf, qp.lbz)
-    ub = np.where(fixed, np.inf, qp.ubz)
-    return qpsolvers.Problem(qp.H, qp.g, G, h, A if b.size else None, b if b.size else None, lb, ub)
-
-
-def _dual_residual(sol: qpsolvers.Solution) -> float:
-    try:
-        return float(sol.dual_residual())
-    except Exception:  # some backends do not return every dual vector
-        return float("nan")
+        sol = qpsolvers.solve_problem(problem, solver=self.backend, initvals=x0, **self.options)
+        found = bool(sol.found) and sol.x is not None
+        return RawResult(sol.x, found, "optimal" if found else "failed", getattr(sol, "solve_time", None),
+                         _iterations(sol.extras or {}), None)
 
 
 def _iterations(extras: dict) -> int:

@@ -1,14 +1,18 @@
 """Which solver names are usable here, what each supports, and the factory ``make_solver``.
 
-Names: every installed qpsolvers backend by its own name (``daqp``, ``piqp``, ``proxqp``, ``osqp``,
+Names: every installed qpsolvers backend by its own name (``piqp``, ``proxqp``, ``osqp``,
 ``quadprog``, ``highs``, ...; ``daqp`` and ``clarabel`` go through their own APIs: DAQP's is the
-fastest path, Clarabel's takes second-order cones), and CasADi conic plugins as ``casadi:<plugin>``. A name is usable when its package imports
-and it solves a tiny QP; the check runs once per process.
+fastest path, Clarabel's takes second-order cones), and CasADi conic plugins as ``casadi:<plugin>``.
+Each backend family is imported in its own try block, so a package that is missing (or broken)
+removes only its names. A name is usable when its adapter imports and solves a tiny QP correctly;
+the check runs once per process. Capabilities (second-order cones, warm start) are the adapter
+class's attributes.
 """
 
 from __future__ import annotations
 
-import warnings
+import importlib
+from collections.abc import Callable
 from functools import lru_cache
 
 import numpy as np
@@ -17,23 +21,52 @@ from robots.errors import UnknownNameError, WaiterError
 
 from ..quiet import quiet_c_stdout
 from .base import QPData, SolverAdapter
-from .casadi_conic import CANDIDATES as CASADI_PLUGINS
-from .casadi_conic import CasadiConicAdapter
-from .clarabel_conic import ClarabelAdapter
-from .daqp_direct import DaqpAdapter
-from .qpsolvers_backend import QpsolversAdapter
 
-SOC_SOLVERS = ("clarabel",)
+FAMILIES: dict[str, tuple[str, str]] = {
+    # family: (adapter module, adapter class)
+    "daqp": ("wbc.solvers.daqp_direct", "DaqpAdapter"),
+    "clarabel": ("wbc.solvers.clarabel_conic", "ClarabelAdapter"),
+    "qpsolvers": ("wbc.solvers.qpsolvers_backend", "QpsolversAdapter"),
+    "casadi": ("wbc.solvers.casadi_conic", "CasadiConicAdapter"),
+}
+"""The adapter families; each is imported alone (a failing import removes only that family)."""
+OWN_API = ("daqp", "clarabel")
+"""Backends with an adapter of their own: qpsolvers' adapter does not offer these names."""
 
 
-def _factory(name: str) -> SolverAdapter:
-    if name == "clarabel":
-        return ClarabelAdapter()
-    if name == "daqp":
-        return DaqpAdapter()
-    if name.startswith("casadi:"):
-        return CasadiConicAdapter(name.split(":", 1)[1])
-    return QpsolversAdapter(name)
+def _load(family: str):
+    module, cls = FAMILIES[family]
+    try:
+        return getattr(importlib.import_module(module), cls)
+    except Exception:  # noqa: BLE001 - a missing or broken backend package removes that family only
+        return None
+
+
+@lru_cache(maxsize=1)
+def candidates() -> dict[str, Callable[[], SolverAdapter]]:
+    """Every solver name whose adapter family imports here, with a factory for its adapter."""
+    out: dict[str, Callable[[], SolverAdapter]] = {}
+    for family in OWN_API:
+        cls = _load(family)
+        if cls is not None:
+            out[family] = cls
+    qps = _load("qpsolvers")
+    if qps is not None:
+        import qpsolvers
+
+        for name in sorted(qpsolvers.available_solvers):
+            if name not in OWN_API:
+                out[name] = (lambda n=name: qps(n))
+    conic = _load("casadi")
+    if conic is not None:
+        import casadi as ca
+
+        from .casadi_conic import CANDIDATES
+
+        for plugin in CANDIDATES:
+            if ca.has_conic(plugin):
+                out[f"casadi:{plugin}"] = (lambda p=plugin: conic(p))
+    return out
 
 
 def _tiny_qp() -> QPData:
@@ -45,51 +78,33 @@ def _tiny_qp() -> QPData:
     )
 
 
-def _candidates() -> list[str]:
-    names = []
-    try:
-        import qpsolvers
-
-        names += [s for s in sorted(qpsolvers.available_solvers) if s != "clarabel"]
-    except ImportError:  # pragma: no cover - qpsolvers is a dependency
-        pass
-    try:
-        import clarabel  # noqa: F401
-
-        names.append("clarabel")
-    except ImportError:  # pragma: no cover
-        pass
-    try:
-        import casadi as ca
-
-        names += [f"casadi:{p}" for p in CASADI_PLUGINS if ca.has_conic(p)]
-    except ImportError:  # pragma: no cover
-        pass
-    return names
-
-
 @lru_cache(maxsize=1)
 def usable_solvers() -> tuple[str, ...]:
     """Solver names that import and solve a tiny QP correctly on this machine."""
     qp = _tiny_qp()
     expected = np.array([2.0 / 3.0, 1.0 / 3.0, -1.0])
     ok = []
-    for name in _candidates():
+    for name, factory in candidates().items():
         try:
-            with quiet_c_stdout(), warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                sol = _factory(name).solve(qp)
-        except Exception:
+            with quiet_c_stdout():
+                sol = factory().solve(qp)
+        except Exception:  # noqa: BLE001 - an adapter that cannot even be built is not usable
             continue
         if sol.success and np.allclose(sol.x, expected, atol=1e-4):
             ok.append(name)
     return tuple(ok)
 
 
-def make_solver(name: str, *, soc: bool = False) -> SolverAdapter:
-    """The adapter for ``name``; a clear error if unknown, unusable, or without SOC when needed."""
-    require_solver(name, soc=soc)
-    return _factory(name)
+def solver_class(name: str) -> type[SolverAdapter]:
+    """The adapter class behind ``name`` (for its capabilities); the name must be a candidate."""
+    family = name if name in OWN_API else ("casadi" if name.startswith("casadi:") else "qpsolvers")
+    return _load(family)
+
+
+def supports_soc(name: str) -> bool:
+    """Whether the backend ``name`` takes second-order cones (the exact friction cone)."""
+    cls = solver_class(name)
+    return bool(cls is not None and cls.supports_soc)
 
 
 def require_solver(name: str, *, soc: bool = False, key: str = "controller.solver") -> None:
@@ -97,8 +112,14 @@ def require_solver(name: str, *, soc: bool = False, key: str = "controller.solve
     usable = usable_solvers()
     if name not in usable:
         raise UnknownNameError(key, name, usable)
-    if soc and name not in SOC_SOLVERS:
+    if soc and not supports_soc(name):
         raise WaiterError(
-            f"controller.solver = {name!r} cannot handle controller.cone = 'exact' (second-order cones); "
-            f"use one of: {', '.join(repr(s) for s in SOC_SOLVERS if s in usable)}"
+            f"{key} = {name!r} cannot handle controller.cone = 'exact' (second-order cones); "
+            f"use one of: {', '.join(repr(s) for s in usable if supports_soc(s))}"
         )
+
+
+def make_solver(name: str, *, soc: bool = False) -> SolverAdapter:
+    """The adapter for ``name``; a clear error if unknown, unusable, or without SOC when needed."""
+    require_solver(name, soc=soc)
+    return candidates()[name]()

@@ -1,11 +1,11 @@
-"""The QP's pieces: each cost or constraint of the paper's QP (4)-(14) is one small term."""
+"""The QP's pieces: each cost or constraint of the paper's QP (4)-(14) is one small task."""
 
-from .base import QPTerm, Symbols, TickContext
+from .base import QPTask, Symbols, TickContext
 from .centroidal import CentroidalWrench
 from .feet import FootContacts
 from .floating_base import FloatingBaseDynamics
 from .friction_cones import FrictionCones
-from .joint_limits import JointLimits
+from .joint_limits import JointLimitBounds
 from .object_task import OBJECT_TASKS, ObjectTask
 from .posture import PostureTask
 from .regularization import Regularization
@@ -13,6 +13,6 @@ from .torque_limits import TorqueLimits
 
 __all__ = [
     "OBJECT_TASKS", "CentroidalWrench", "FloatingBaseDynamics", "FootContacts", "FrictionCones",
-    "JointLimits", "ObjectTask", "PostureTask", "QPTerm", "Regularization", "Symbols", "TickContext",
+    "JointLimitBounds", "ObjectTask", "PostureTask", "QPTask", "Regularization", "Symbols", "TickContext",
     "TorqueLimits",
 ]

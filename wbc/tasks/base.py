@@ -9,35 +9,38 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
+from robots.object import VERTEX_SIGNS
+
+from ..references import CONTACT_BLOCKS, REFERENCE_BLOCKS
+from ..symbolic import symmetric_from_upper
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..params import Params
     from ..qp_builder import QPBuilder
     from ..references import ContactState, References
-    from ..robot_terms import RobotTerms
+    from ..robot_terms import TermVector
 
 GRAVITY = 9.81
 
 
 @dataclass
 class TickContext:
-    """Per-tick data for terms whose update needs more than the shared parameter blocks."""
+    """Per-tick data for pieces whose update needs more than the shared parameter blocks."""
 
-    q: np.ndarray
-    v: np.ndarray
-    terms: "RobotTerms"
+    terms: "TermVector"
     refs: "References"
     contact: "ContactState"
 
 
-class QPTerm(ABC):
+class QPTask(ABC):
     """One cost or constraint of the whole-body QP.
 
     ``build`` declares parameters and adds CasADi expressions of zeta (once, before compilation);
     ``setup`` fills the parameters that stay constant during a run (once; optional);
-    ``update`` fills this term's parameters from the tick's data (every tick; optional).
+    ``update`` fills this piece's parameters from the tick's data (every tick; optional).
     """
 
-    name: str = "term"
+    name: str = "task"
 
     @abstractmethod
     def build(self, qp: "QPBuilder", sym: "Symbols") -> None: ...
@@ -50,73 +53,58 @@ class QPTerm(ABC):
 
 
 class Symbols:
-    """Shared symbolic quantities, built once from the parameter blocks every tick fills.
+    """Shared symbolic quantities, built once from the robot terms and the per-tick parameter blocks.
 
-    Robot terms (:data:`wbc.robot_terms.TERM_BLOCKS`), references (:data:`REFERENCE_BLOCKS`) and
-    the contact mode are parameters; from them:
+    Robot terms (:data:`wbc.robot_terms.TERM_BLOCKS`, the QP function's first input) are ``t[name]``;
+    references (:data:`wbc.references.REFERENCE_BLOCKS`) and the contact mode
+    (:data:`wbc.references.CONTACT_BLOCKS`) are parameters ``p[name]``. From them:
 
-    - ``F_gr`` (3 x n_feet): ground reaction forces in {W}, F_hat_gr Lambda_gr per foot;
+    - ``F_gr`` (3 x n_feet): ground reaction forces in {W}, s_i F_hat_gr Lambda_gr,i per foot, with
+      s_i the foot's stance flag: a swinging foot's coefficients exist in every contact mode (one
+      sparsity), but its force enters nothing;
     - ``F_c`` (3 x 4): tray-on-object contact forces in the tray/object frame, F_hat_c Lambda_b;
     - ``F_b`` (6): the body wrench G F_c on the object at its CoM in {B} (2);
-    - ``tau_contacts`` (nv): J_st^T F_gr - J_c^T F_c, the generalized contact force on the robot
-      (the robot feels -F_c at the tray points, so J_c^T F_c = J_obj^T G F_c);
+    - ``tau_contacts`` (nv): J_st' F_gr - J_c' F_c, the generalized contact force on the robot
+      (the robot feels -F_c at the tray points, so J_c' F_c = J_obj' G F_c);
     - ``a_obj`` (6): J_obj v_dot + J_dot_obj v, the spatial acceleration of {B} (LOCAL);
-    - ``dynamics`` (nv): M v_dot + h - J_st^T F_gr + J_c^T F_c, zero on the base rows (9) and the
-      joint torques on the others (13).
+    - ``dynamics`` (nv): M v_dot + h - J_st' F_gr + J_c' F_c, zero on the base rows (9) and the
+      joint torques on the others (13);
+    - ``F_ext`` (3 x n_feet) and ``obs_swing`` (3 x n_feet): the momentum observer's force estimates
+      at the feet and its term of the swing command (14), zeros without an observer
+      (:mod:`wbc.observer` fills them).
     """
 
-    def __init__(self, qp: "QPBuilder", nv: int, n_feet: int = 4, n_tray: int = 4) -> None:
-        from ..robot_terms import TERM_BLOCKS
-        from ..symbolic import symmetric_from_upper
-
+    def __init__(self, qp: "QPBuilder", robot, n_feet: int = 4, n_tray: int = 4) -> None:
         cols = qp.layout.cols
+        nv = robot.nv
         self.nv, self.nj, self.n_feet, self.n_tray = nv, nv - 6, n_feet, n_tray
-        sizes = {"nv": nv, "nj": nv - 6}
+        self.t = qp.terms
         self.p = {}
-        for name, (r, c) in TERM_BLOCKS.items():
-            self.p[name] = qp.param(name, sizes.get(r, r), sizes.get(c, c))
-        for name, (r, c) in REFERENCE_BLOCKS.items():
-            self.p[name] = qp.param(name, sizes.get(r, r), sizes.get(c, c))
+        for name, (r, c) in {**REFERENCE_BLOCKS, **CONTACT_BLOCKS}.items():
+            self.p[name] = qp.param(name, r, c)
         self.v_dot = qp.var("v_dot")
-        self.M = symmetric_from_upper(self.p["M"])
+        self.M = symmetric_from_upper(self.t["M"], robot.mass_matrix_pattern())
+        support = np.vstack([robot.support(f) for f in ("fl_foot", "fr_foot", "bl_foot", "br_foot")])
+        self.J_feet = self.t["J_feet"] * ca.DM(np.repeat(support, 3, axis=0).astype(float))
+        self.J_obj = self.t["J_obj"] * ca.DM(np.tile(robot.support("object_com"), (6, 1)).astype(float))
         self.edges_gr = qp.param("edges_gr", 3, cols)
         self.edges_b = qp.param("edges_b", 3, cols)
         self.half_side = qp.param("half_side")
         self.stance = self.p["stance"]
         lam_gr = ca.reshape(qp.var("lambda_gr"), cols, n_feet)
         lam_b = ca.reshape(qp.var("lambda_b"), cols, n_tray)
-        self.F_gr = ca.mtimes(self.edges_gr, lam_gr)
+        self.F_gr_raw = ca.mtimes(self.edges_gr, lam_gr)
+        self.F_gr = self.F_gr_raw * ca.repmat(self.stance.T, 3, 1)
         self.F_c = ca.mtimes(self.edges_b, lam_b)
         s = self.half_side
-        self.vertices = [ca.vertcat(sx * s, sy * s, -s) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+        self.vertices = [ca.vertcat(sx * s, sy * s, -s) for sx, sy in VERTEX_SIGNS]
         self.F_b = ca.vertcat(
             ca.sum2(self.F_c), sum(ca.cross(self.vertices[i], self.F_c[:, i]) for i in range(n_tray))
         )
-        J_feet, J_obj = self.p["J_feet"], self.p["J_obj"]
-        self.tau_contacts = ca.mtimes(J_feet.T, ca.vec(self.F_gr)) - ca.mtimes(J_obj.T, self.F_b)
-        self.a_obj = ca.mtimes(J_obj, self.v_dot) + self.p["drift_obj"]
-        self.dynamics = ca.mtimes(self.M, self.v_dot) + self.p["h"] - self.tau_contacts
-        # observer: estimated forces at the feet, least squares on J_feet^T F_hat = r (4 x 3 -> 3 x 4)
-        JJt = ca.mtimes(J_feet, J_feet.T) + 1e-9 * ca.SX.eye(3 * n_feet)
-        self.F_ext = ca.reshape(ca.solve(JJt, ca.mtimes(J_feet, self.p["r_obs"])), 3, n_feet)
-        R_obj, p_obj = self.p["R_obj"], self.p["p_obj"]
+        self.tau_contacts = ca.mtimes(self.J_feet.T, ca.vec(self.F_gr)) - ca.mtimes(self.J_obj.T, self.F_b)
+        self.a_obj = ca.mtimes(self.J_obj, self.v_dot) + self.t["drift_obj"]
+        self.dynamics = ca.mtimes(self.M, self.v_dot) + self.t["h"] - self.tau_contacts
+        R_obj, p_obj = self.t["R_obj"], self.t["p_obj"]
         self.tray_points = [p_obj + ca.mtimes(R_obj, vtx) for vtx in self.vertices]
-
-
-REFERENCE_BLOCKS = {
-    "com_ref": (3, 3),  # columns: position, velocity, acceleration ({W})
-    "base_quat_ref": (4, 1),  # wxyz
-    "base_w_ref": (3, 2),  # angular velocity, angular acceleration ({W})
-    "obj_ref": (3, 3),  # object {B}: position, velocity, acceleration ({W})
-    "obj_quat_ref": (4, 1),
-    "obj_w_ref": (3, 2),
-    "foot_pos_ref": (3, 4),
-    "foot_vel_ref": (3, 4),
-    "foot_acc_ref": (3, 4),
-    "stance": (4, 1),  # 1 in stance, 0 in swing
-    "f_min": (4, 1),  # minimum normal force of each stance foot (N)
-    "f_max": (4, 1),  # maximum normal force of each stance foot (N, may be inf)
-    "r_obs": ("nv", 1),  # the observer's generalized residual (zeros when off)
-    "obs_swing": (3, 4),  # the observer term of (14) per swing foot
-}
-"""Per-tick parameter blocks written from :class:`~wbc.references.References` and the observer."""
+        self.F_ext = ca.SX.zeros(3, n_feet)
+        self.obs_swing = ca.SX.zeros(3, n_feet)

@@ -1,56 +1,50 @@
-"""(10) stance feet and (14) swing feet with one fixed sparsity for every contact mode."""
+"""(10) stance feet and (14) swing feet, one fixed sparsity for every contact mode and no slack variable."""
 
 from __future__ import annotations
 
 import casadi as ca
 import numpy as np
 
-from .base import QPTerm
+from .base import QPTask
 
 
-class FootContacts(QPTerm):
-    """J_i v_dot + J_dot_i v - gamma_i = a_i for every foot i.
+class FootContacts(QPTask):
+    """One two-sided row per foot, J_i v_dot + J_dot_i v in [lo_i, hi_i], and a swing cost.
 
-    Stance: a_i = 0 and gamma_i in [0, 0] (10); its reaction force is free inside its cone with a
-    minimum normal force. Swing: a_i is the commanded acceleration of (14),
-    x_ddot_d + K_d (x_dot_d - x_dot) + K_p (x_d - x) - J_sw M_c^-1 P J_sw^T F_hat_sw, gamma_i is
-    free and penalised with weight ``w_slack`` (the softened (14)), and the foot's force is bounded
-    to [0, 0]. Contact changes only move bounds and parameters, so one compiled function serves
-    every mode and warm starts carry over.
+    Stance (s_i = 1): lo_i = hi_i = 0, the foot's acceleration vanishes (10) (the row is an equality
+    of that tick), and its reaction force, free inside its cone, has a minimum normal force
+    (``f_min``) and a maximum (``f_max``, ramped around lift-off and touchdown by the scheduler).
+    Swing (s_i = 0): the row's bounds are infinite and the softened (14) is a cost,
+    (1 - s_i) w ||J_i v_dot + J_dot_i v - a_i||^2 with the commanded acceleration
+    a_i = x_ddot_d + K_d (x_dot_d - x_dot) + K_p (x_d - x) - J_sw M_c^-1 P J_sw' F_hat_sw: the same
+    optimum as (14) with a slack gamma_i penalised by w, without the slack. The foot's force is kept
+    out of the dynamics by s_i (see :class:`~wbc.tasks.base.Symbols`). A contact change moves only
+    bounds, weights and parameters.
     """
 
     name = "feet"
 
-    def __init__(self, kp: float, kd: float, w_slack: float, exact_cone: bool) -> None:
-        self.kp, self.kd, self.w_slack = kp, kd, w_slack
-        self.exact_cone = exact_cone
+    def __init__(self, kp: float, kd: float, w_swing: float) -> None:
+        self.kp, self.kd, self.w_swing = kp, kd, w_swing
 
     def build(self, qp, sym) -> None:
-        p = sym.p
+        t, p = sym.t, sym.p
         kp, kd = qp.param("kp_swing"), qp.param("kd_swing")
-        cmd = p["foot_acc_ref"] + kd * (p["foot_vel_ref"] - p["v_feet"]) + kp * (p["foot_pos_ref"] - p["p_feet"]) - p["obs_swing"]
-        a, gamma_lo, gamma_hi, lam_lo, lam_hi = [], [], [], [], []
-        cols = qp.layout.cols
-        free_lo = -np.inf if self.exact_cone else 0.0
-        for i in range(sym.n_feet):
-            st = sym.stance[i] > 0.5
-            a.append(ca.if_else(st, ca.DM.zeros(3), cmd[:, i]))
-            gamma_lo.append(ca.if_else(st, ca.DM.zeros(3), -ca.inf * ca.DM.ones(3)))
-            gamma_hi.append(ca.if_else(st, ca.DM.zeros(3), ca.inf * ca.DM.ones(3)))
-            lam_lo.append(ca.if_else(st, free_lo * ca.DM.ones(cols), ca.DM.zeros(cols)))
-            lam_hi.append(ca.if_else(st, ca.inf * ca.DM.ones(cols), ca.DM.zeros(cols)))
-        gamma = qp.var("gamma")
-        qp.add_equality(ca.mtimes(p["J_feet"], sym.v_dot) + p["drift_feet"] - gamma - ca.vertcat(*a))
-        qp.set_bounds("gamma", ca.vertcat(*gamma_lo), ca.vertcat(*gamma_hi))
-        qp.add_cost(gamma, qp.param("w_swing"))
-        qp.set_bounds("lambda_gr", ca.vertcat(*lam_lo), ca.vertcat(*lam_hi))
-        # minimum normal force in stance; no row for a swinging foot (its force is fixed to zero, and
-        # a redundant 0 >= 0 row is degenerate for dual active-set solvers)
-        f_min = ca.vertcat(*[ca.if_else(sym.stance[i] > 0.5, p["f_min"][i], -ca.inf) for i in range(sym.n_feet)])
-        f_max = ca.vertcat(*[ca.if_else(sym.stance[i] > 0.5, p["f_max"][i], ca.inf) for i in range(sym.n_feet)])
-        qp.add_inequality(sym.F_gr[2, :].T, f_min, f_max)
+        cmd = p["foot_acc_ref"] + kd * (p["foot_vel_ref"] - t["v_feet"]) + kp * (p["foot_pos_ref"] - t["p_feet"]) - sym.obs_swing
+        acc = ca.mtimes(sym.J_feet, sym.v_dot) + t["drift_feet"]
+        stance3 = ca.vec(ca.repmat(sym.stance.T, 3, 1))  # per row: the foot's stance flag
+        inf = ca.inf * ca.DM.ones(3 * sym.n_feet)
+        lo = ca.if_else(stance3 > 0.5, ca.DM.zeros(3 * sym.n_feet), -inf)
+        hi = ca.if_else(stance3 > 0.5, ca.DM.zeros(3 * sym.n_feet), inf)
+        qp.add_inequality(acc, lo, hi)
+        qp.add_cost(acc - ca.vec(cmd), qp.param("w_swing") * (1.0 - stance3))
+        # normal force bounds in stance on the foot's own force (a swinging foot's row is unbounded)
+        st = sym.stance > 0.5
+        f_min = ca.if_else(st, p["f_min"], -ca.inf * ca.DM.ones(sym.n_feet))
+        f_max = ca.if_else(st, p["f_max"], ca.inf * ca.DM.ones(sym.n_feet))
+        qp.add_inequality(sym.F_gr_raw[2, :].T, f_min, f_max)
 
     def setup(self, params) -> None:
-        params["w_swing"][:] = self.w_slack
+        params["w_swing"][:] = self.w_swing
         params["kp_swing"][:] = self.kp
         params["kd_swing"][:] = self.kd

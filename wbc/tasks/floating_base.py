@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from .base import QPTerm
+from .base import QPTask
 
 
-class FloatingBaseDynamics(QPTerm):
+class FloatingBaseDynamics(QPTask):
     """S_u (M v_dot + h - J_st^T F_gr + J_c^T F_c) = 0, S_u selecting the 6 base rows.
 
     Full rigid-body dynamics (no massless-limb simplification): legs are about half the mass.

@@ -6,15 +6,16 @@ import casadi as ca
 import numpy as np
 
 from ..cones import cone_generators
-from .base import QPTerm
+from .base import QPTask
 
 
-class FrictionCones(QPTerm):
+class FrictionCones(QPTask):
     """Lambda_b >= 0 and Lambda_gr >= 0 for pyramids (F = F_hat Lambda, see :mod:`wbc.cones`), or
     ||f_t|| <= mu f_n as second-order cones on 3-D forces (``exact``).
 
     The tray cone uses the object's friction mu; the ground cone the controller's own
-    ``ground_friction`` (the blocks' real friction is unknown to the controller).
+    ``ground_friction`` (the blocks' real friction is unknown to the controller). This piece owns
+    the cone: the edge generators it writes are the F_hat of every other piece.
     """
 
     name = "friction_cones"
@@ -32,10 +33,11 @@ class FrictionCones(QPTerm):
                 f = sym.F_c[:, i]
                 qp.add_second_order_cone(ca.vertcat(mu_b * f[2], f[0], f[1]))
             for i in range(sym.n_feet):
-                f = sym.F_gr[:, i]
+                f = sym.F_gr_raw[:, i]
                 qp.add_second_order_cone(ca.vertcat(mu_gr * f[2], f[0], f[1]))
         else:
             qp.set_bounds("lambda_b", 0.0, np.inf)
+            qp.set_bounds("lambda_gr", 0.0, np.inf)
 
     def setup(self, params) -> None:
         params["edges_b"][:] = self.gen_b

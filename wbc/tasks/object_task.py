@@ -26,12 +26,12 @@ import casadi as ca
 import numpy as np
 
 from ..symbolic import log_so3, quat_wxyz_to_matrix
-from .base import GRAVITY, QPTerm
+from .base import GRAVITY, QPTask
 
 OBJECT_TASKS = ("consistent", "paper")
 
 
-class ObjectTask(QPTerm):
+class ObjectTask(QPTask):
     name = "object"
 
     def __init__(self, form: str, mass: float, inertia: float, kp, kd, weights) -> None:
@@ -42,10 +42,10 @@ class ObjectTask(QPTerm):
         self.weights = np.broadcast_to(np.asarray(weights, float), (6,)).copy()
 
     def build(self, qp, sym) -> None:
-        p = sym.p
+        t, p = sym.t, sym.p
         Mdiag, Q = qp.param("obj_Mdiag", 6), qp.param("Q_obj", 6)
         kp, kd = qp.param("kp_obj", 6), qp.param("kd_obj", 6)
-        R, V = p["R_obj"], p["V_obj"]
+        R, V = t["R_obj"], t["V_obj"]
         v_loc, w_loc = V[:3], V[3:]
         m, I = Mdiag[0], Mdiag[3:]
         bias = ca.vertcat(
@@ -55,7 +55,7 @@ class ObjectTask(QPTerm):
         ref, wref = p["obj_ref"], p["obj_w_ref"]
         v_w, w_w = ca.mtimes(R, v_loc), ca.mtimes(R, w_loc)
         dphi = log_so3(ca.mtimes(quat_wxyz_to_matrix(p["obj_quat_ref"]), R.T))
-        acc_w = ref[:, 2] + kd[:3] * (ref[:, 1] - v_w) + kp[:3] * (ref[:, 0] - p["p_obj"])
+        acc_w = ref[:, 2] + kd[:3] * (ref[:, 1] - v_w) + kp[:3] * (ref[:, 0] - t["p_obj"])
         alpha_w = wref[:, 1] + kd[3:] * (wref[:, 0] - w_w) + kp[3:] * dphi
         # desired spatial acceleration of {B} (LOCAL): classical minus the w x v term
         y = ca.vertcat(ca.mtimes(R.T, acc_w) - ca.cross(w_loc, v_loc), ca.mtimes(R.T, alpha_w))

@@ -5,10 +5,10 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from .base import QPTerm
+from .base import QPTask
 
 
-class PostureTask(QPTerm):
+class PostureTask(QPTask):
     """|| q_ddot_sel - (kp (q_ref - q) - kd q_dot) ||^2_w on the selected joints (indices into q[7:])."""
 
     name = "posture"
@@ -19,8 +19,8 @@ class PostureTask(QPTerm):
         self.weight, self.kp, self.kd = weight, kp, kd
 
     def build(self, qp, sym) -> None:
-        q = ca.vertcat(*[sym.p["q_j"][j] for j in self.joints])
-        qd = ca.vertcat(*[sym.p["v_j"][j] for j in self.joints])
+        q = ca.vertcat(*[sym.t["q_j"][j] for j in self.joints])
+        qd = ca.vertcat(*[sym.t["v_j"][j] for j in self.joints])
         qdd = ca.vertcat(*[sym.v_dot[6 + j] for j in self.joints])
         target = self.kp * (qp.param("posture_ref", len(self.joints)) - q) - self.kd * qd
         qp.add_cost(qdd - target, self.weight)

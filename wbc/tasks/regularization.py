@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .base import QPTerm
+from .base import QPTask
 
 
-class Regularization(QPTerm):
-    """w_a ||v_dot||^2 + w_f (||F_gr||^2 + ||F_c||^2) + eps ||Lambda||^2.
+class Regularization(QPTask):
+    """w_a ||v_dot||^2 + w_f (||F_gr||^2 + ||F_c||^2) + eps ||Lambda||^2 + sum_i (1 - s_i) ||Lambda_gr,i||^2.
 
     Forces are regularised as F = F_hat Lambda rather than Lambda, so the optimum does not depend
     on how many edges approximate a cone; the tiny eps on Lambda makes the Hessian positive
-    definite (daqp and quadprog need it). Slacks have their own weights in their terms.
+    definite (DAQP and quadprog need it). A swinging foot's coefficients enter nothing else (its
+    force is s_i F_hat Lambda_i = 0), so the last term holds them at zero firmly, which interior
+    point solvers need (with eps alone the direction is nearly flat).
     """
 
     name = "regularization"
@@ -24,3 +26,6 @@ class Regularization(QPTerm):
         qp.add_cost(sym.v_dot, self.w_acc)
         qp.add_cost(ca.vertcat(ca.vec(sym.F_gr), ca.vec(sym.F_c)), self.w_force)
         qp.add_cost(ca.vertcat(qp.var("lambda_gr"), qp.var("lambda_b")), self.eps)
+        cols = qp.layout.cols
+        swing = ca.vec(ca.repmat((1.0 - sym.stance).T, cols, 1))  # per coefficient: 1 while its foot swings
+        qp.add_cost(qp.var("lambda_gr"), swing)

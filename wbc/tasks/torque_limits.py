@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from .base import QPTerm
+from .base import QPTask
 
 
-class TorqueLimits(QPTerm):
+class TorqueLimits(QPTask):
     """-tau_max <= S (M v_dot + h - J_st^T F_gr + J_c^T F_c) <= tau_max.
 
     The same affine expression is exported as the linear map ``tau`` (A_tau z + c_tau), so the

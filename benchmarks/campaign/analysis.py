@@ -43,8 +43,19 @@ def load_runs(directory: str | Path) -> tuple[pd.DataFrame, dict]:
     table, meta = d / "runs.csv", d / "campaign.json"
     if not table.is_file():
         raise WaiterError(f"{d}: no runs.csv (run `waiter campaign ... --out {d}` first)")
-    df = pd.read_csv(table)
-    info = json.loads(meta.read_text()) if meta.is_file() else {"factors": [], "name": d.name}
+    try:
+        df = pd.read_csv(table)
+    except pd.errors.EmptyDataError:
+        df = pd.DataFrame()
+    if df.empty:
+        raise WaiterError(f"{table} has no runs yet (the campaign was stopped before its first run finished): "
+                          f"run `waiter campaign ... --out {d}` again to complete it")
+    info = {"factors": [], "name": d.name}
+    if meta.is_file():
+        try:
+            info = json.loads(meta.read_text())
+        except ValueError:
+            raise WaiterError(f"{meta} is damaged (not valid JSON): run `waiter campaign ... --out {d}` again to rewrite it") from None
     if "success" in df:
         df["success"] = df["success"].astype(str).str.lower().eq("true")
     return df, info

@@ -1,7 +1,6 @@
 """One case, several planners: tray tilt and tray-force angle against the friction cone over time.
 
-    python -m benchmarks.planner_case_plot --out results/planners_hard/case \\
-        --set object.friction=0.3 --set object.mass=1.0 --set planner.speed=0.3 ...
+    waiter hard-case --out results/planners/hard_case --set object.friction=0.2 --set object.mass=1.0 ...
 
 Runs the episode once per planner (``--planners paper,quintic,ocp``) and plots, per planner: the
 tray's tilt from level (deg), and the largest angle between a tray contact force and the tray
@@ -17,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import load_config
-from .metrics import tilt_angle
-from .scenario import run_episode
+from ..config import load_config
+from ..episode import run_episode
+from ..episode.stop import tilt_angle
 
 
 MIN_FORCE_N = 0.05
@@ -34,8 +33,8 @@ def force_angle_deg(forces: np.ndarray) -> np.ndarray:
     return np.where(norm > MIN_FORCE_N, ang, 0.0).max(axis=-1)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def main(argv: list[str] | None = None, prog: str = "waiter hard-case") -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True, help="output path without extension")
     ap.add_argument("--planners", default="paper,quintic,ocp")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
@@ -51,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
     for j, name in enumerate(names):
         cfg = load_config(None, [*args.set, f"planner.name={name}"])
         s = run_episode(cfg, keep_log=True)
-        L = s.pop("_log")
+        L = s.log
         mu, k = cfg.object.friction, cfg.controller.cone_edges
         t = L["t"]
         tilt = np.degrees(tilt_angle(L["tray_quat_wxyz"]))

@@ -1,29 +1,24 @@
 """Episode metrics (paper V.B) and the episode status, computed from a run log by one function.
 
-:func:`compute_metrics` reads only the log's arrays and scalars (see ``benchmarks/runlog.py`` and
+:func:`compute_metrics` reads only the log's arrays and scalars (see :mod:`benchmarks.episode.recorder` and
 the README), so anyone can recompute a summary from a saved ``.npz`` log.
 
 - R: the time average of 1/H, H = (1/lambda) sum_i 1/((theta - alpha_i)(theta + alpha_i)),
   theta = atan(mu) of the true cone, alpha_i the angle between the tray normal and force i. A tick
   with a force on or outside the cone has 1/H = 0 (no margin). Reported from the QP's four vertex
-  forces (``R``, lambda = 4) and from the simulator's tray/object contact forces (``R_sim``, lambda
-  = their number at that tick).
+  forces (``R``, lambda = 4; nan for a controller that reports none) and from the simulator's
+  tray/object contact forces (``R_sim``, lambda = their number at that tick).
 - T: the time average of ||p_b,ref - p_b||.
 - S: t_f / integral of ||V_dot_b|| dt, V_b the object's 6-D twist.
 - slip_max_m: the largest in-plane displacement of the object's CoM in the tray frame since t = 0.
+- the status: the first failure event (:mod:`benchmarks.episode.stop`), else ``success``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-SLIP_LIMIT_M = 0.005
-GOAL_TOLERANCE_M = 0.05
-FALL_HEIGHT_M = 0.25
-FALL_TILT_RAD = np.deg2rad(25.0)
-STAND_MIN_HEIGHT_M = 0.30
-STAND_MAX_TILT_RAD = np.deg2rad(10.0)
-FAILURES = ("slip", "drop", "fall", "wall_contact", "timeout", "qp_failure")
+from .stop import FAILURES, GOAL_TOLERANCE_M, failure_events, tilt_angle
 
 
 def inverse_robustness(forces: np.ndarray, mu: float, lam: float | np.ndarray | None = None) -> np.ndarray:
@@ -46,20 +41,12 @@ def inverse_robustness(forces: np.ndarray, mu: float, lam: float | np.ndarray | 
     return inv
 
 
-def tilt_angle(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Angle (rad) between the body z axis and the world z axis, per row."""
-    w, x, y, z = (quat_wxyz[..., i] for i in range(4))
-    zz = 1.0 - 2.0 * (x * x + y * y)
-    return np.arccos(np.clip(zz, -1.0, 1.0))
-
-
 def object_in_tray(log: dict) -> np.ndarray:
     """Object CoM position in the tray contact frame (T, 3)."""
-    from robots.state import quat_wxyz_to_matrix
+    from robots.state import quat_wxyz_to_matrices
 
     d = log["object_pos"] - log["tray_pos"]
-    R = np.array([quat_wxyz_to_matrix(q) for q in log["tray_quat_wxyz"]])
-    return np.einsum("tji,tj->ti", R, d)
+    return np.einsum("tji,tj->ti", quat_wxyz_to_matrices(log["tray_quat_wxyz"]), d)
 
 
 def compute_metrics(log: dict) -> dict:
@@ -74,7 +61,8 @@ def compute_metrics(log: dict) -> dict:
         return {"status": "error", "success": False}
     inv_qp = inverse_robustness(log["tray_forces_qp"], mu, 4.0)
     inv_sim = inverse_robustness(log["tray_forces_sim"], mu)
-    out["R"] = float(np.mean(inv_qp))
+    # a controller that reports no tray forces (not a QP of them) has no R
+    out["R"] = float(np.mean(inv_qp)) if np.any(log["tray_forces_qp"]) else float("nan")
     out["R_sim"] = float(np.mean(inv_sim))
     err = np.linalg.norm(log["object_pos_ref"] - log["object_pos"], axis=1)
     out["T"] = float(np.mean(err))
@@ -93,24 +81,12 @@ def compute_metrics(log: dict) -> dict:
     tilt = tilt_angle(log["base_quat_wxyz"])
     out["base_min_height_m"] = float(base_z.min())
     out["base_max_tilt_deg"] = float(np.rad2deg(tilt.max()))
-    # failure events: the first tick at which each happens
-    dropped = (np.abs(rel[:, 0]) > 0.1) | (np.abs(rel[:, 1]) > 0.1) | (rel[:, 2] < 0.0) | (rel[:, 2] > side)
-    if scenario == "stand":
-        fallen = (base_z < STAND_MIN_HEIGHT_M) | (tilt > STAND_MAX_TILT_RAD)
-    else:
-        fallen = (base_z < FALL_HEIGHT_M) | (tilt > FALL_TILT_RAD)
-    events = {
-        "slip": slip > SLIP_LIMIT_M,
-        "drop": dropped,
-        "fall": fallen,
-        "wall_contact": np.asarray(log["wall_contact"], bool),
-        "qp_failure": np.asarray(log["qp_status"]) != 0,
-    }
+    events = failure_events(rel, base_z, tilt, log["wall_contact"], np.asarray(log["qp_status"]) != 0, side, scenario)
     first = {k: int(np.argmax(v)) for k, v in events.items() if np.any(v)}
     if scenario != "stand" and out["object_goal_error_m"] > GOAL_TOLERANCE_M:
         first["timeout"] = n - 1
-    out["dropped"] = bool(np.any(dropped))
-    out["fell"] = bool(np.any(fallen))
+    out["dropped"] = bool(np.any(events["drop"]))
+    out["fell"] = bool(np.any(events["fall"]))
     out["wall_contact"] = bool(np.any(events["wall_contact"]))
     if first:
         out["status"] = min(first, key=lambda k: (first[k], FAILURES.index(k)))

@@ -20,6 +20,7 @@ really starts (as a robot plans from its measured state); and the same config an
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -45,8 +46,8 @@ class PerturbConfig:
         from robots.errors import ParameterError
 
         for name, value in vars(self).items():
-            if not isinstance(value, bool) and value < 0:
-                raise ParameterError(f"perturb.{name}", value, ">= 0 (0 turns it off)")
+            if not isinstance(value, bool) and not (math.isfinite(value) and value >= 0):
+                raise ParameterError(f"perturb.{name}", value, "a finite number >= 0 (0 turns it off)")
         return self
 
 
@@ -113,6 +114,8 @@ class Perturbations:
 
     def actuate(self, tau: np.ndarray) -> np.ndarray:
         """The torques that reach the motors this tick (delayed by one tick and/or noisy)."""
+        if not (self.cfg.actuation_delay or self.cfg.torque_noise_nm):
+            return tau
         out = tau.copy()
         if self.cfg.actuation_delay:
             out, self._last_tau = (self._last_tau if self._last_tau is not None else out), out
@@ -120,7 +123,8 @@ class Perturbations:
             out = out + self._torque.normal(0.0, self.cfg.torque_noise_nm, out.size)
         return out
 
-    def push(self, t: float) -> np.ndarray:
-        """The random push force (N, world) at time ``t``."""
-        on = self.cfg.push_max_n > 0 and self.push_start <= t < self.push_start + self.cfg.push_duration_s
-        return self.push_force if on else np.zeros(3)
+    def pushes(self) -> list[tuple[float, float, np.ndarray]]:
+        """The random push as (start s, end s, force N in {W}), or nothing."""
+        if self.cfg.push_max_n <= 0:
+            return []
+        return [(self.push_start, self.push_start + self.cfg.push_duration_s, self.push_force)]

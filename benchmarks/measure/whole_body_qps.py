@@ -1,14 +1,15 @@
 """qpbenchmark test set over the whole-body QPs exported by a campaign (``--export-qps N``).
 
-Usage::
+Usage (``waiter qpbenchmark`` runs the second line for you, non-interactively)::
 
     waiter campaign quick --export-qps 5 --out runs/quick
-    WAITER_QP_DIR=runs/quick/qps qpbenchmark benchmarks/whole_body_qps.py run
+    WAITER_QP_DIR=runs/quick/qps qpbenchmark benchmarks/measure/whole_body_qps.py --results-path runs/quick/qpbench/results.csv run --author legged-waiter
 
 Each ``.npz`` under ``$WAITER_QP_DIR`` (default ``results/qps``) is one QP saved by
-``qpsolvers.Problem.save``: min 1/2 x'Px + q'x s.t. Gx <= h, Ax = b, lb <= x <= ub, dense, about
-100 variables (the QP issue's decision vector), named ``<run id>/<tick>``. This file is read by
-qpbenchmark's loader on its own, so it imports only qpbenchmark, qpsolvers and the standard library.
+``qpsolvers.Problem.save``: min 1/2 x'Px + q'x s.t. Gx <= h, Ax = b, lb <= x <= ub, dense, the
+controller's decision vector (56 variables for the inner pyramid with k = 4), named
+``<run id>/<tick>``. This file is read by qpbenchmark's loader on its own (its class name must match
+the file name), so it imports only qpbenchmark, qpsolvers and the standard library.
 """
 
 import os

@@ -1,4 +1,10 @@
-"""Offscreen MP4 recording of an episode (MuJoCo's renderer; set MUJOCO_GL=egl on headless machines)."""
+"""Offscreen MP4 recording of an episode (MuJoCo's renderer).
+
+MuJoCo picks its OpenGL back end when it is first imported, from ``MUJOCO_GL``: the ``waiter``
+command sets ``egl`` on a machine without a display before anything imports MuJoCo; a program of
+your own sets it before its first ``import mujoco``. :func:`check_rendering` says in one line what
+to set when rendering does not work. The video encoder is the ``video`` extra (imageio with ffmpeg).
+"""
 
 from __future__ import annotations
 
@@ -14,8 +20,7 @@ class VideoRecorder:
     a poster (``<video>.png``) the frame where the tray is lowest (passing under the lintel)."""
 
     def __init__(self, model: mujoco.MjModel, path: str | Path, fps: int = 30, width: int = 960, height: int = 544) -> None:
-        os.environ.setdefault("MUJOCO_GL", "egl")
-        import imageio.v2 as imageio
+        imageio = _imageio()
 
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -48,6 +53,31 @@ class VideoRecorder:
         self.writer.close()
         self.renderer.close()
         if self.poster is not None:
-            import imageio.v2 as imageio
+            _imageio().imwrite(str(self.path.with_suffix(".png")), self.poster)
 
-            imageio.imwrite(str(self.path.with_suffix(".png")), self.poster)
+
+def _imageio():
+    from robots.errors import WaiterError
+
+    try:
+        import imageio.v2 as imageio
+        import imageio_ffmpeg  # noqa: F401
+    except ImportError:
+        raise WaiterError("--video needs the video extra: pip install 'legged-waiter[video]'") from None
+    return imageio
+
+
+def check_rendering() -> None:
+    """Raise a one-line error when MuJoCo cannot render offscreen here (and what to set), or the
+    video extra is missing."""
+    from robots.errors import WaiterError
+
+    _imageio()
+    try:
+        model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='0.1'/></worldbody></mujoco>")
+        with mujoco.Renderer(model, height=16, width=16) as r:
+            r.render()
+    except Exception as exc:  # noqa: BLE001 - any GL failure means no offscreen rendering
+        gl = os.environ.get("MUJOCO_GL", "(unset)")
+        raise WaiterError(f"MuJoCo cannot render offscreen (MUJOCO_GL = {gl}: {type(exc).__name__}: {exc}); "
+                          "set MUJOCO_GL=egl (or osmesa) before Python starts") from None

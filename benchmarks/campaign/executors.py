@@ -2,8 +2,10 @@
 
 Local: one fresh ``spawn`` process per run, at most ``jobs`` at a time. The process writes its own
 result file atomically, so a crash (segfault, OOM kill) or a timeout of one run is detected by the
-missing file and recorded as that run's row, and the others go on. Ray: one task per run (1 CPU,
-no retries), on a local Ray instance or an existing cluster (``address``).
+missing file and recorded as that run's row, and the others go on. A worker ends with its parent
+(Linux: the kernel's parent-death signal; elsewhere a watchdog thread), so a killed campaign leaves
+no worker behind. Ray: one task per run (1 CPU, no retries), on a local Ray instance bound to the
+loopback interface or an existing cluster (``address``).
 
 Both executors set one BLAS/OpenMP thread per run (``jobs`` runs already use the cores), so the
 same campaign gives the same physics columns under either.
@@ -21,7 +23,8 @@ from pathlib import Path
 from multiprocessing.connection import wait
 from typing import Callable
 
-from .campaign import CampaignStore, RunSpec, failure_row, summary_row, write_json_atomic
+from .grid import RunSpec
+from .store import CampaignStore, failure_row, summary_row, write_json_atomic
 
 EXECUTORS = ("local", "ray")
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -29,13 +32,13 @@ THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
 
 def execute_run(spec: RunSpec) -> dict:
     """Run one campaign run in this process and return ``{"row": ..., "latency_hist": ...}``."""
-    from .config import config_from_dict
-    from .scenario import run_episode
+    from ..config import config_from_dict
+    from ..episode import QPExporter, run_episode
 
     try:
         cfg = config_from_dict(spec.config)
-        export = (spec.export_qps, os.path.join(spec.export_dir, spec.run_id)) if spec.export_qps else None
-        summary = run_episode(cfg, export_qps=export)
+        hooks = [QPExporter(spec.export_qps, os.path.join(spec.export_dir, spec.run_id))] if spec.export_qps else []
+        summary = run_episode(cfg, hooks=hooks)
         summary["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         return {"row": summary_row(spec, summary), "latency_hist": summary.get("latency_hist", {}),
                 "perturbations": summary.get("perturbations", {})}
@@ -45,9 +48,32 @@ def execute_run(spec: RunSpec) -> dict:
         return {"row": row, "traceback": traceback.format_exc()}
 
 
-def _child(spec: RunSpec, path: str) -> None:
-    from pathlib import Path
+def _end_with_parent() -> None:
+    """Make this worker process end when its parent does."""
+    import signal
 
+    parent = os.getppid()
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0 and os.getppid() == parent:
+            return
+    except (OSError, AttributeError):
+        pass
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _child(spec: RunSpec, path: str) -> None:
+    _end_with_parent()
     write_json_atomic(Path(path), execute_run(spec))
 
 
@@ -93,7 +119,7 @@ def run_ray(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Call
         raise WaiterError("--executor ray needs Ray: pip install 'legged-waiter[ray]'") from None
     started = not ray.is_initialized()
     if started:
-        kwargs = {"address": address} if address else {"num_cpus": jobs}
+        kwargs = {"address": address} if address else {"num_cpus": jobs, "_node_ip_address": "127.0.0.1"}
         ray.init(**kwargs, runtime_env={"env_vars": THREAD_ENV}, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
     remote = ray.remote(num_cpus=1, max_retries=0)(execute_run)
     try:
@@ -136,29 +162,38 @@ def run_campaign(
     export_qps: int = 0,
     progress: bool = True,
     reuse: tuple[str, ...] = (),
+    overwrite: bool = False,
+    retry_failed: bool = False,
 ) -> CampaignStore:
     """Run every run of ``campaign`` that ``out`` does not hold yet; rebuild ``out/runs.csv``.
 
     ``reuse``: other campaign directories whose finished runs with the same id (the same resolved
     config, seed included; runs are deterministic) are copied instead of run again.
+    ``retry_failed``: redo the runs that did not finish (status error, crashed, timeout_wall).
+    ``overwrite``: take over a directory that holds another campaign.
     """
-    from robots.errors import UnknownNameError
+    from robots.errors import ParameterError, UnknownNameError
 
     if executor not in EXECUTORS:
         raise UnknownNameError("--executor", executor, EXECUTORS)
-    jobs = jobs or os.cpu_count() or 1
-    if jobs < 1:
-        from robots.errors import ParameterError
-
+    jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if not isinstance(jobs, int) or jobs < 1:
         raise ParameterError("--jobs", jobs, "an integer >= 1")
-    store = CampaignStore(out, campaign)
+    if not isinstance(export_qps, int) or export_qps < 0:
+        raise ParameterError("--export-qps", export_qps, "an integer >= 0 (QPs saved per run)")
+    for other in reuse:
+        if not (Path(other) / "runs").is_dir():
+            raise ParameterError("--reuse", other, "a campaign directory (one with a runs/ folder)")
+    store = CampaignStore(out, campaign, overwrite=overwrite)
     specs = campaign.runs()
     for spec in specs:
         spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
         store.save_config(spec)
     for other in reuse:
         store.adopt(Path(other), specs)
-    todo = [s for s in specs if not store.done(s)]
+    todo = [s for s in specs if not store.done(s, retry_failed=retry_failed)]
+    for spec in todo:  # a run to redo: its old result goes, so the worker's write is the one kept
+        store.result_path(spec).unlink(missing_ok=True)
     store.write_table(specs)
     bar = None
     if progress:

@@ -38,16 +38,34 @@ def _setup():
 
 
 def _save(fig, out: Path, name: str) -> list[Path]:
+    """PNG and SVG of ``fig``, each written beside its target and renamed (no torn figure)."""
+    import os
+
     paths = []
     for ext in ("png", "svg"):
         p = out / f"{name}.{ext}"
-        fig.savefig(p, dpi=130, bbox_inches="tight")
+        tmp = p.with_name(f".{p.stem}.{os.getpid()}.tmp.{ext}")
+        try:
+            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=ext)
+            os.replace(tmp, p)
+        finally:
+            tmp.unlink(missing_ok=True)
         paths.append(p)
     return paths
 
 
+_ORDER: dict[str, list] = {}
+"""Per factor, its levels in the campaign file's order (set by :func:`plot_campaign`)."""
+
+
 def _levels(df: pd.DataFrame, factor: str) -> list:
+    """The factor's levels present in the table, in the campaign's own order (the file's order of
+    axis levels and variants), else sorted."""
     vals = df[factor].dropna().unique().tolist()
+    order = _ORDER.get(factor)
+    if order:
+        rank = {str(v): i for i, v in enumerate(order)}
+        return sorted(vals, key=lambda v: rank.get(str(v), len(rank)))
     try:
         return sorted(vals)
     except TypeError:
@@ -142,7 +160,7 @@ def plot_compare(df, factor, out, title) -> list[Path]:
 
 def plot_latency(df, factor, directory: Path, out, title) -> list[Path]:
     plt = _setup()
-    stages = ("tick", "terms", "build", "solve", "output")
+    stages = ("tick", "estimate", "plan", "control", "solve")
     hists: dict = {}
     edges = None
     for _, row in df.iterrows():
@@ -180,13 +198,20 @@ def plot_latency(df, factor, directory: Path, out, title) -> list[Path]:
     return paths
 
 
-def plot_campaign(directory: str | Path) -> list[Path]:
-    """Write every figure that the campaign's factors support; return the paths."""
+def plot_campaign(directory: str | Path) -> tuple[list[Path], list[str]]:
+    """Write every figure that the campaign's factors support; return the paths and, when nothing
+    could be drawn, why."""
     directory = Path(directory)
     df, info = load_runs(directory)
     out = directory / "plots"
     out.mkdir(exist_ok=True)
     factors = active_factors(df, info)
+    _ORDER.clear()
+    _ORDER.update({k: list(v) for k, v in info.get("axes", {}).items()})
+    if info.get("variants"):
+        _ORDER["variant"] = [v.get("label") for v in info["variants"]]
+    if not factors:
+        return [], [f"nothing to plot in {directory}: no factor takes two or more values in runs.csv ({len(df)} runs)"]
     title = f"campaign {info.get('name', directory.name)}"
     paths: list[Path] = []
     object_factors = [f for f in factors if f.startswith("object.")]
@@ -198,4 +223,4 @@ def plot_campaign(directory: str | Path) -> list[Path]:
         if not f.startswith("object."):
             paths += plot_compare(df, f, out, title)
             paths += plot_latency(df, f, directory, out, title)
-    return paths
+    return paths, []

@@ -1,0 +1,230 @@
+"""The on-disk state of a campaign: ``campaign.json``, ``configs/``, ``runs/``, ``runs.csv``.
+
+A finished run is one JSON file ``runs/<id>.json``, written atomically by the process that ran it;
+``runs.csv`` is rebuilt from those files (atomically) after every run. So a campaign killed at any
+moment (even ``kill -9``) loses at most the runs in flight, and running it again does only the runs
+without a file, or whose file was made by other code (the row's ``code_digest``), or whose file is
+damaged (named in a warning, then redone): no duplicate, torn or lost rows. A run that raises,
+crashes or times out is a row whose ``status`` says so (``error``, ``crashed``, ``timeout_wall``)
+and whose ``error`` says why; ``retry_failed`` redoes those. A directory that holds another
+campaign is refused unless ``overwrite`` is given.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import hashlib
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from robots.errors import WaiterError
+
+from ..provenance import flat_environment
+from .grid import Campaign, RunSpec
+
+METRIC_COLUMNS = (
+    "status", "success", "error", "slip_max_m", "object_goal_error_m", "R", "R_sim", "T", "S",
+    "qp_failures", "fallback_solves", "peak_joint_speed", "base_min_height_m", "base_max_tilt_deg",
+    "failure_time_s", "sim_time_s", "wall_time_s", "realtime_factor", "deadline_misses",
+    "setup_s", "planning_s", "peak_rss_mb",
+)
+TIMING_COLUMNS = ("wall_time_s", "realtime_factor", "deadline_misses", "setup_s", "planning_s", "peak_rss_mb")
+"""Columns that measure this machine, not the physics: they differ between executors and runs."""
+RUN_FAILURES = ("error", "crashed", "timeout_wall")
+"""Statuses of runs that did not finish (as opposed to runs whose robot failed): retried on request."""
+CODE_PACKAGES = ("robots", "wbc", "planners")
+RUN_MODULES = ("benchmarks/config.py", "benchmarks/campaign/grid.py", "benchmarks/campaign/store.py",
+               "benchmarks/campaign/executors.py", "benchmarks/episode/config.py", "benchmarks/episode/hooks.py",
+               "benchmarks/episode/loop.py", "benchmarks/episode/metrics.py", "benchmarks/episode/perturb.py",
+               "benchmarks/episode/reader.py", "benchmarks/episode/recorder.py", "benchmarks/episode/stop.py")
+
+
+class StoreError(WaiterError):
+    """A campaign directory cannot be used as asked."""
+
+
+@functools.cache
+def code_digest() -> str:
+    """Hash of the code that makes a run's row (the robot, controller and planner packages with the
+    robot models, and the run/row modules of ``benchmarks``; not analysis or plotting): a stored run
+    counts as done (on resume or ``--reuse``) only when it was made by the same code."""
+    h = hashlib.sha256()
+    root = Path(__file__).resolve().parents[2]
+    files = [p for pkg in CODE_PACKAGES for p in (root / pkg).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    for path in sorted(files + [root / m for m in RUN_MODULES]):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
+    """The flat ``runs.csv`` row of a finished run."""
+    row: dict[str, Any] = {"run_index": spec.index, "run_id": spec.run_id, "variant": spec.variant, **spec.swept}
+    for key in METRIC_COLUMNS:
+        row[key] = summary.get(key, "")
+    for group in ("tick_us", "solve_us"):
+        for stat, v in summary.get(group, {}).items():
+            row[f"{group}.{stat}"] = v
+    for stage, stats in summary.get("stage_us", {}).items():
+        for stat, v in stats.items():
+            row[f"stage_us.{stage}.{stat}"] = v
+    row["config_hash"] = spec.run_id
+    row["code_digest"] = code_digest()
+    row.update(flat_environment())
+    return row
+
+
+def failure_row(spec: RunSpec, status: str, error: str) -> dict[str, Any]:
+    row = summary_row(spec, {})
+    row.update(status=status, success=False, error=error)
+    return row
+
+
+def is_timing_column(name: str) -> bool:
+    return name in TIMING_COLUMNS or name.startswith(("tick_us.", "solve_us.", "stage_us.", "version.", "env."))
+
+
+def write_json_atomic(path: Path, obj: Any) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "w") as fh:
+            json.dump(obj, fh, indent=1, default=_json_default)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _json_default(x):
+    if hasattr(x, "tolist"):
+        return x.tolist()
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def _csv_value(v: Any) -> Any:
+    if isinstance(v, float) and math.isnan(v):
+        return ""
+    return v
+
+
+def read_result(path: Path) -> dict | None:
+    """A run's stored result, or None when the file is missing; a damaged file (torn, empty, no row)
+    is reported on stderr and treated as missing, so its run is redone."""
+    if not path.is_file():
+        return None
+    try:
+        with open(path) as fh:
+            result = json.load(fh)
+        if not isinstance(result, dict) or not isinstance(result.get("row"), dict):
+            raise ValueError("no 'row' object")
+        return result
+    except (OSError, ValueError) as exc:
+        print(f"waiter: warning: {path} is damaged ({exc}); its run will be redone", file=sys.stderr)
+        return None
+
+
+class CampaignStore:
+    """The directory of one campaign. ``overwrite`` lets a different campaign take over a directory
+    that holds another one (its ``runs.csv`` and ``campaign.json`` are replaced)."""
+
+    def __init__(self, out: str | Path, campaign: Campaign, *, overwrite: bool = False) -> None:
+        self.dir = Path(out)
+        if self.dir.exists() and not self.dir.is_dir():
+            raise StoreError(f"--out {str(self.dir)!r} is a file; expected a campaign directory")
+        self.campaign = campaign
+        meta = self.dir / "campaign.json"
+        if meta.is_file() and not overwrite:
+            other = _read_meta(meta)
+            if other is not None and (other.get("name") != campaign.name or other.get("axes") != campaign.axes
+                                      or other.get("variants") != campaign.variants):
+                raise StoreError(f"{self.dir} holds campaign {other.get('name')!r}, not {campaign.name!r} with these axes"
+                                 f" and variants: choose another --out, or pass --overwrite to replace its table")
+        self.runs_dir = self.dir / "runs"
+        self.runs_dir.mkdir(parents=True, exist_ok=True)
+        (self.dir / "configs").mkdir(exist_ok=True)
+        write_json_atomic(meta, campaign.to_dict())
+
+    def result_path(self, spec: RunSpec) -> Path:
+        return self.runs_dir / f"{spec.run_id}.json"
+
+    def result(self, spec: RunSpec) -> dict | None:
+        return read_result(self.result_path(spec))
+
+    def done(self, spec: RunSpec, retry_failed: bool = False) -> bool:
+        """A result of this run made by the current code exists (older code's results are redone, and
+        with ``retry_failed`` so are runs that did not finish)."""
+        result = self.result(spec)
+        if result is None or result["row"].get("code_digest") != code_digest():
+            return False
+        return not (retry_failed and result["row"].get("status") in RUN_FAILURES)
+
+    def save_config(self, spec: RunSpec) -> None:
+        p = self.dir / "configs" / f"{spec.run_id}.json"
+        if not p.exists():
+            write_json_atomic(p, spec.config)
+
+    def record(self, spec: RunSpec, row: dict, extra: dict | None = None) -> None:
+        """Store a run's row unless its process already did (first write wins)."""
+        if not self.done(spec):
+            write_json_atomic(self.result_path(spec), {"row": row, **(extra or {})})
+
+    def adopt(self, other: Path, specs: list[RunSpec]) -> int:
+        """Copy the finished runs of campaign directory ``other`` that have the ids of ``specs``
+        (their row's index and swept values are rewritten for this campaign); return the count."""
+        if not (other / "runs").is_dir():
+            raise StoreError(f"--reuse {str(other)!r} is not a campaign directory (no runs/ in it)")
+        n = 0
+        for spec in specs:
+            src = read_result(other / "runs" / f"{spec.run_id}.json")
+            if self.done(spec) or src is None or src["row"].get("code_digest") != code_digest():
+                continue
+            src_row = src.pop("row")
+            row = summary_row(spec, {})  # this campaign's index, variant and swept columns, in order
+            row.update({k: v for k, v in src_row.items() if k not in ("run_index", "variant", *spec.swept)})
+            write_json_atomic(self.result_path(spec), {"row": row, **src, "reused_from": str(other)})
+            n += 1
+        return n
+
+    def rows(self, specs: list[RunSpec]) -> list[dict]:
+        out = []
+        for spec in specs:
+            result = self.result(spec)
+            if result is not None:
+                out.append(result["row"])
+        return out
+
+    def write_table(self, specs: list[RunSpec]) -> Path:
+        """Rebuild ``runs.csv`` from the stored runs, in run order (atomic replace)."""
+        rows = self.rows(specs)
+        columns: list[str] = []
+        for r in rows:
+            columns.extend(k for k in r if k not in columns)
+        path = self.dir / "runs.csv"
+        tmp = path.with_name(f".runs.csv.{os.getpid()}.tmp")
+        try:
+            with open(tmp, "w", newline="") as fh:
+                w = csv.DictWriter(fh, fieldnames=columns)
+                w.writeheader()
+                for r in rows:
+                    w.writerow({k: _csv_value(r.get(k, "")) for k in columns})
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
+        return path
+
+
+def _read_meta(path: Path) -> dict | None:
+    try:
+        meta = json.loads(path.read_text())
+        return meta if isinstance(meta, dict) else None
+    except (OSError, ValueError):
+        print(f"waiter: warning: {path} is damaged; it is rewritten", file=sys.stderr)
+        return None

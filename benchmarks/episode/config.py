@@ -1,0 +1,84 @@
+"""The episode's own config sections, ``[scenario]``, ``[object]`` and ``[sim]``, validated here."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from robots.errors import ParameterError, UnknownNameError, require_positive
+from robots.object import ObjectSpec
+from robots.scenes import SCENES
+
+MAX_DURATION_S = 600.0
+"""The longest episode a config may ask for (s of simulated time): ten times the course."""
+MAX_WALK_LENGTH_M = 20.0
+"""The longest ``walk`` a config may ask for (m)."""
+
+
+def _finite(name: str, value, allowed: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ParameterError(name, value, allowed)
+    return float(value)
+
+
+@dataclass
+class ScenarioConfig:
+    name: str = "course"
+    """course (the paper's, the default) | walk (flat, no obstacles) | stand"""
+    duration: float = 0.0
+    """Simulated seconds; 0 means the scenario's own length (the plan plus 2 s; stand: 5 s)."""
+    seed: int = 0
+    """Seed of the perturbations (``[perturb]``); campaign repetitions use seed0, seed0 + 1, ..."""
+    walk_length: float = 0.0
+    """walk: the object's travel along -y (m); 0 means the course's start-to-goal distance."""
+
+    def validate(self) -> "ScenarioConfig":
+        if self.name not in SCENES:
+            raise UnknownNameError("scenario.name", self.name, SCENES)
+        d = _finite("scenario.duration", self.duration, f"seconds in [0, {MAX_DURATION_S:g}] (0: the scenario's own length)")
+        if not 0.0 <= d <= MAX_DURATION_S:
+            raise ParameterError("scenario.duration", self.duration, f"seconds in [0, {MAX_DURATION_S:g}] (0: the scenario's own length)")
+        w = _finite("scenario.walk_length", self.walk_length, f"metres in [0, {MAX_WALK_LENGTH_M:g}] (0: the course's length)")
+        if not 0.0 <= w <= MAX_WALK_LENGTH_M:
+            raise ParameterError("scenario.walk_length", self.walk_length, f"metres in [0, {MAX_WALK_LENGTH_M:g}] (0: the course's length)")
+        if not 0 <= self.seed < 2**63:
+            raise ParameterError("scenario.seed", self.seed, "an integer in [0, 2^63)")
+        return self
+
+
+@dataclass
+class ObjectConfig:
+    mass: float = 0.3
+    friction: float = 0.7
+    side: float = 0.08
+
+    def validate(self) -> "ObjectConfig":
+        self.spec()
+        return self
+
+    def spec(self) -> ObjectSpec:
+        return ObjectSpec(self.mass, self.friction, self.side)
+
+
+@dataclass
+class SimConfig:
+    timestep: float = 0.001
+    ground_friction: float = 1.0
+    push_force: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """A force (N, world) applied at the trunk's origin from push_start for push_duration (s)."""
+    push_start: float = 0.0
+    push_duration: float = 0.0
+
+    def validate(self) -> "SimConfig":
+        require_positive("sim.timestep", self.timestep)
+        if self.timestep > 0.01:
+            raise ParameterError("sim.timestep", self.timestep, "a time step in (0, 0.01] s")
+        require_positive("sim.ground_friction", self.ground_friction)
+        if (len(self.push_force) != 3
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in self.push_force)):
+            raise ParameterError("sim.push_force", self.push_force, "a list of 3 finite numbers (N)")
+        for key in ("push_start", "push_duration"):
+            v = _finite(f"sim.{key}", getattr(self, key), "seconds >= 0")
+            if v < 0:
+                raise ParameterError(f"sim.{key}", v, "seconds >= 0")
+        return self

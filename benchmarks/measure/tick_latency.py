@@ -1,0 +1,131 @@
+"""Controller tick latency per solver and stage, with the solver's own time on the same QPs.
+
+    waiter latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand,walk]
+                   [--terms numeric,symbolic] [--codegen jit,vm] [--tick fused,staged]
+                   [--repeat N] [--fresh-cache] [--markdown FILE]
+
+For every solver, robot-terms backend (``controller.terms``), evaluation mode (``controller.codegen``)
+and tick (``controller.tick``: the fused compiled call, or staged) it runs the closed loop for the
+given simulated time per scene, side by side in one process, and reports median / p99 / max of each
+stage: ``estimate`` (state reading and robot terms), ``plan``, ``control`` (the controller's step),
+``solve`` (its solve stage: the whole compiled call in the fused tick) and the whole ``tick`` (from
+reading the state to writing the actuator command). "raw" is the solver's own time on the same
+QPs: what the backend reports for its solve (DAQP: its setup and solve time, measured in C); in the
+fused tick, where DAQP runs inside the compiled call, each tick's QP is re-solved by DAQP's own
+Python API after the tick (outside its timing) for that number. tick / raw is the toolkit's overhead
+factor. "compile" is the time to build the compiled functions at start (with ``--fresh-cache`` an
+empty compile cache, i.e. a first start). With ``--repeat N`` every row runs N times, the rows
+interleaved (this machine's speed drifts over minutes; interleaving spreads the drift over all
+rows), the ticks pooled; "tick median per repeat" shows the spread between repeats.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+from ..config import load_config
+from ..episode import TickInfo, run_episode
+
+STAGES = ("estimate", "plan", "control", "solve", "tick")
+
+
+class RawSolveTime:
+    """A hook: the solver's own time of each tick's solve (re-solved by DAQP's API in the fused tick)."""
+
+    def __init__(self) -> None:
+        from wbc.solvers.daqp_direct import DaqpAdapter
+
+        self.times: list[float] = []
+        self._daqp = DaqpAdapter()
+
+    def __call__(self, info: TickInfo) -> None:
+        out = info.output
+        if np.isfinite(out.raw_solve_time_s):
+            if out.success and not out.fallback:
+                self.times.append(out.raw_solve_time_s * 1e6)
+        elif out.success and not out.fallback:
+            sol = self._daqp.solve(info.controller.qp)
+            if sol.success:
+                self.times.append(sol.solve_time_s * 1e6)
+
+
+def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms: str = "symbolic", tick: str = "auto") -> dict:
+    """Closed-loop stage timings (us) and the solver's own solve times of one configuration on one scene."""
+    cfg = load_config(None, [f"scenario.name={scene}", f"scenario.duration={seconds}", f"controller.solver={solver}",
+                             f"controller.codegen={codegen}", f"controller.terms={terms}", f"controller.tick={tick}",
+                             "controller.on_failure=hold"])
+    raw = RawSolveTime()
+    s = run_episode(cfg, keep_log=True, hooks=[raw])
+    res = {st: np.asarray(s.log[f"{st}_us"]) for st in STAGES}
+    res["raw"] = np.asarray(raw.times)
+    res.update(status=s["status"], realtime_factor=s["realtime_factor"], compile_s=s.get("compile_s", 0.0) + s["terms_compile_s"],
+               tick_mode=s["controller"].get("tick", "-"))
+    return res
+
+
+def _fmt(x: np.ndarray) -> str:
+    if x.size == 0:
+        return "-"
+    return f"{np.median(x):.0f} / {np.percentile(x, 99):.0f} / {np.max(x):.0f}"
+
+
+def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
+    from wbc.solvers import usable_solvers
+
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    ap.add_argument("--solvers", default="daqp", help="comma-separated solver names (all: every usable one)")
+    ap.add_argument("--scenes", default="stand,walk", help="comma-separated scenes (stand, walk, course)")
+    ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per configuration and scene")
+    ap.add_argument("--codegen", default="jit", help="comma-separated evaluation modes: jit, vm")
+    ap.add_argument("--terms", default="symbolic", help="comma-separated robot-term backends: numeric, symbolic")
+    ap.add_argument("--tick", default="auto", help="comma-separated ticks: auto, fused, staged")
+    ap.add_argument("--repeat", type=int, default=1, help="interleaved repetitions of every row, pooled")
+    ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
+    ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
+    args = ap.parse_args(argv)
+    solvers = list(usable_solvers()) if args.solvers == "all" else [s for s in args.solvers.split(",") if s]
+    if args.fresh_cache:
+        os.environ["LEGGED_WAITER_CACHE"] = tempfile.mkdtemp(prefix="waiter-cache-")
+    header = ("| scene | solver | robot terms | codegen | tick | estimate | plan | control | solve | tick | raw solve"
+              " | tick / raw (median) | tick median per repeat | realtime x | compile s |")
+    lines = [header, "|" + "---|" * 15]
+    print("stage times in microseconds: median / p99 / max", file=sys.stderr)
+    combos = [(scene, solver, terms, codegen, tick) for scene in args.scenes.split(",") for solver in solvers
+              for terms in args.terms.split(",") for codegen in args.codegen.split(",") for tick in args.tick.split(",")
+              if not (tick == "fused" and solver != "daqp")]
+    runs: dict[tuple, list[dict]] = {c: [] for c in combos}
+    for rep in range(args.repeat):  # interleaved, so a drift of the machine's speed hits every row alike
+        for c in combos:
+            scene, solver, terms, codegen, tick = c
+            runs[c].append(measure(solver, scene, args.seconds, codegen=codegen, terms=terms, tick=tick))
+            print(f"repeat {rep + 1}/{args.repeat}: {' '.join(c)} done", file=sys.stderr, flush=True)
+    for c, rs in runs.items():
+        r = {k: np.concatenate([x[k] for x in rs]) for k in (*STAGES, "raw")}
+        ratio = np.median(r["tick"]) / np.median(r["raw"]) if r["raw"].size else float("nan")
+        per_rep = [np.median(x["tick"]) for x in rs]
+        rtf = np.median([x["realtime_factor"] for x in rs])
+        label = (*c[:4], rs[0]["tick_mode"])
+        row = (f"| {' | '.join(label)} | " + " | ".join(_fmt(r[s]) for s in STAGES)
+               + f" | {_fmt(r['raw'])} | {ratio:.2f} | {min(per_rep):.0f}-{max(per_rep):.0f} | {rtf:.2f}"
+               f" | {rs[0]['compile_s']:.1f} |")
+        bad = {x["status"] for x in rs} - {"success", "timeout"}  # a short walk ends before the goal
+        if bad:
+            row += f" ({', '.join(sorted(bad))})"
+        lines.append(row)
+    print("\n".join(lines))
+    if args.markdown:
+        with open(args.markdown, "w") as fh:
+            fh.write("Stage times in microseconds (median / p99 / max), "
+                     f"{args.seconds:g} s of simulated time per row and repetition ({args.repeat} interleaved, pooled); command: waiter latency "
+                     f"{' '.join(argv if argv is not None else sys.argv[1:])}\n\n")
+            fh.write("\n".join(lines) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""The ``[planner]`` section: the object trajectory, the trot and the contact schedule, validated here."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from robots.errors import ParameterError, UnknownNameError, require_positive
+from wbc.cones import validate_cone
+from wbc.references import DEFAULT_MIN_NORMAL_FORCE
+
+OBJECT_PLANNERS = ("paper", "quintic", "ocp")
+MAX_SPEED = 1.0
+"""The fastest object speed (m/s) a run may ask for: more than the trot of this robot can follow."""
+
+
+@dataclass
+class PlannerConfig:
+    name: str = "paper"
+    """Object trajectory planner: paper | quintic | ocp."""
+    speed: float = 0.15
+    """Cruise speed of the object along the path (m/s)."""
+    clearance: float = 0.02
+    """Clearance of the object's top (and the robot) from the wall (m)."""
+    start_delay: float = 0.5
+    """Seconds of standing before the first step."""
+    ramp: float = 2.0
+    """Seconds to reach the cruise speed (and to stop)."""
+    stance_time: float = 0.15
+    swing_time: float = 0.115
+    step_height: float = 0.05
+    com_drop: float = 0.05
+    """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
+    raibert_gain: float = 0.5
+    min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
+    """Minimum normal force (N) of a stance foot, ramped in and out over ``normal_force_ramp_s``."""
+    normal_force_ramp_s: float = 0.02
+    ocp_knots: int = 80
+    """ocp: grid intervals of the optimal-control problem (planners/ocp.py)."""
+    ocp_duration: float = 0.0
+    """ocp: fixed duration of the motion (s); 0 = free final time, traded against the other terms."""
+    ocp_w_time: float = 1.0
+    ocp_w_jerk: float = 1.0
+    ocp_w_margin: float = 10.0
+    """ocp: weight of the mean cone utilisation (the friction margin)."""
+    ocp_safety: float = 0.2
+    """ocp: the tray forces stay within (1 - ocp_safety) of the cone."""
+    ocp_max_tilt_deg: float = 15.0
+    ocp_max_acc: float = 2.0
+    ocp_cone: str = "inner"
+    """ocp: the friction cone the plan keeps the tray forces in (inner | outer | exact); the
+    controller's own cone is ``controller.cone``."""
+    ocp_cone_edges: int = 4
+
+    def validate(self) -> "PlannerConfig":
+        if self.name not in OBJECT_PLANNERS:
+            raise UnknownNameError("planner.name", self.name, OBJECT_PLANNERS)
+        for key in ("speed", "stance_time", "swing_time", "ramp"):
+            require_positive(f"planner.{key}", getattr(self, key))
+        if self.speed > MAX_SPEED:
+            raise ParameterError("planner.speed", self.speed, f"a speed in (0, {MAX_SPEED}] m/s")
+        for key in ("clearance", "start_delay", "step_height", "com_drop", "raibert_gain", "min_normal_force", "normal_force_ramp_s"):
+            v = getattr(self, key)
+            if not (math.isfinite(v) and v >= 0):
+                raise ParameterError(f"planner.{key}", v, "a finite number >= 0")
+        if self.name == "ocp":
+            validate_cone(self.ocp_cone, self.ocp_cone_edges)
+            self.ocp_options().validate()
+        return self
+
+    def ocp_options(self):
+        """The ``ocp_*`` keys as :class:`planners.ocp.OCPOptions` (the speed limit is ``speed``)."""
+        from .ocp import OCPOptions
+
+        return OCPOptions(self.ocp_knots, self.ocp_duration, self.ocp_w_time, self.ocp_w_jerk, self.ocp_w_margin,
+                          self.ocp_safety, self.ocp_max_tilt_deg, self.ocp_max_acc, self.speed)

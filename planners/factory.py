@@ -1,0 +1,43 @@
+"""The planner of a scenario, built from the ``[planner]`` section."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from robots.scenes import Scene
+
+from .base import Planner, StandPlanner
+from .config import PlannerConfig
+from .gait import TrotScheduler
+from .object_path import plan_object_path
+from .walking import WalkingPlanner
+
+SETTLE_S = 2.0
+"""Seconds a walking episode goes on after the planned motion ends (the object comes to rest)."""
+
+
+def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.ndarray | None = None) -> Planner:
+    """The planner of ``scene``: ``stand`` holds the start; ``walk`` and ``course`` carry the object
+    along the trajectory of ``cfg.name`` with the trot of ``cfg``, from ``object_start`` (the object's
+    measured start, default the course's) to the course's goal. ``dt`` is the control period."""
+    if scene.name == "stand":
+        return StandPlanner(cfg.min_normal_force)
+    course = scene.course
+    if object_start is not None:
+        course = dataclasses.replace(course, object_start=tuple(float(x) for x in object_start))
+    o = scene.obj
+    if cfg.name == "ocp":
+        from .ocp import plan_ocp
+
+        traj = plan_ocp(course, o.mass, o.side, o.friction, cfg.ocp_cone, cfg.ocp_cone_edges, cfg.ocp_options(),
+                        clearance=cfg.clearance, start_delay_s=cfg.start_delay, ramp_s=cfg.ramp)
+    else:
+        traj = plan_object_path(cfg.name, course, o.side, cfg.speed, clearance=cfg.clearance,
+                                start_delay_s=cfg.start_delay, ramp_s=cfg.ramp)
+    gait = TrotScheduler(cfg.stance_time, cfg.swing_time, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
+    planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,
+                             raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S)
+    planner.name = cfg.name
+    return planner

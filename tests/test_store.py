@@ -1,0 +1,112 @@
+"""The campaign store survives damage: torn or empty run files, torn tables, another campaign in
+the same directory; failed runs can be retried; bad campaign options are refused up front."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from benchmarks.campaign import CampaignStore, load_campaign, run_campaign
+from benchmarks.campaign.analysis import analyze
+from benchmarks.campaign.plots import plot_campaign
+from benchmarks.campaign.store import StoreError, code_digest, summary_row
+from robots.errors import ParameterError, WaiterError
+
+CAMPAIGN = '''[campaign]
+name = "tiny"
+[base]
+scenario.name = "stand"
+scenario.duration = 0.2
+[axes]
+"object.mass" = [0.2, 0.3, 0.4]
+'''
+
+
+@pytest.fixture()
+def tiny(tmp_path):
+    f = tmp_path / "tiny.toml"
+    f.write_text(CAMPAIGN)
+    return load_campaign(str(f))
+
+
+def _fake_results(store: CampaignStore, specs, status="success") -> None:
+    """Rows as a finished run would store them (no episode is run: this tests the store)."""
+    for spec in specs:
+        row = summary_row(spec, {"status": status, "success": status == "success", "R": 0.37 + spec.index * 1e-3,
+                                 "slip_max_m": 1e-4 * (spec.index + 1), "T": 1e-3, "S": 1.0})
+        store.record(spec, row)
+    store.write_table(specs)
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "no row", "not an object"])
+def test_a_damaged_run_file_is_named_redone_and_the_table_rebuilt(tmp_path, tiny, capsys, damage):
+    store = CampaignStore(tmp_path / "out", tiny)
+    specs = tiny.runs()
+    _fake_results(store, specs)
+    p = store.result_path(specs[1])
+    text = p.read_text()
+    p.write_text({"truncated": text[: len(text) // 2], "empty": "", "no row": '{"latency_hist": {}}', "not an object": "[1, 2]"}[damage])
+    again = CampaignStore(tmp_path / "out", tiny)
+    assert not again.done(specs[1]) and again.done(specs[0]) and again.done(specs[2])
+    assert str(p) in capsys.readouterr().err  # the damaged file is named
+    again.write_table(specs)
+    df = pd.read_csv(tmp_path / "out" / "runs.csv")
+    assert list(df["run_index"]) == [0, 2]  # the damaged run's row waits for its redo
+
+
+def test_an_empty_table_or_a_torn_campaign_file_is_a_clear_error(tmp_path, tiny):
+    store = CampaignStore(tmp_path / "out", tiny)
+    (store.dir / "runs.csv").write_text("\n")
+    with pytest.raises(WaiterError, match="has no runs yet"):
+        analyze(store.dir)
+    _fake_results(store, tiny.runs())
+    (store.dir / "campaign.json").write_text('{"name": "ti')
+    with pytest.raises(WaiterError, match="campaign.json is damaged"):
+        analyze(store.dir)
+
+
+def test_another_campaign_into_the_same_directory_is_refused_unless_asked(tmp_path, tiny):
+    CampaignStore(tmp_path / "out", tiny)
+    other_file = tmp_path / "other.toml"
+    other_file.write_text(CAMPAIGN.replace('"tiny"', '"other"'))
+    other = load_campaign(str(other_file))
+    with pytest.raises(StoreError, match="holds campaign 'tiny'.*--overwrite"):
+        CampaignStore(tmp_path / "out", other)
+    CampaignStore(tmp_path / "out", other, overwrite=True)
+    assert json.loads((tmp_path / "out" / "campaign.json").read_text())["name"] == "other"
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(StoreError, match="is a file"):
+        CampaignStore(tmp_path / "file", tiny)
+
+
+def test_failed_runs_are_retried_on_request_only(tmp_path, tiny):
+    store = CampaignStore(tmp_path / "out", tiny)
+    specs = tiny.runs()
+    _fake_results(store, specs[:1], status="crashed")
+    _fake_results(store, specs[1:2], status="slip")  # the robot failed: a result, not a failed run
+    assert store.done(specs[0]) and store.done(specs[1])
+    assert not store.done(specs[0], retry_failed=True) and store.done(specs[1], retry_failed=True)
+
+
+def test_bad_campaign_options_are_refused_before_anything_runs(tmp_path, tiny):
+    with pytest.raises(ParameterError, match="--jobs"):
+        run_campaign(tiny, str(tmp_path / "a"), jobs=0, progress=False)
+    with pytest.raises(ParameterError, match="--export-qps"):
+        run_campaign(tiny, str(tmp_path / "b"), export_qps=-3, progress=False)
+    with pytest.raises(ParameterError, match="--reuse"):
+        run_campaign(tiny, str(tmp_path / "c"), reuse=(str(tmp_path / "missing"),), progress=False)
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists() and not (tmp_path / "c").exists()
+
+
+def test_plot_says_why_nothing_is_drawn(tmp_path, tiny):
+    store = CampaignStore(tmp_path / "out", tiny)
+    _fake_results(store, tiny.runs()[:1])
+    paths, notes = plot_campaign(store.dir)
+    assert paths == [] and "no factor takes two or more values" in notes[0]
+
+
+def test_rows_made_by_this_code_carry_its_digest(tmp_path, tiny):
+    store = CampaignStore(tmp_path / "out", tiny)
+    _fake_results(store, tiny.runs())
+    df = pd.read_csv(store.dir / "runs.csv")
+    assert set(df["code_digest"]) == {code_digest()}
