@@ -129,3 +129,44 @@ def test_a_failing_backend_import_removes_only_that_backend(monkeypatch):
         registry.usable_solvers.cache_clear()
     assert "clarabel" in before and before - after == {"clarabel"}
     assert set(registry.usable_solvers()) == before  # restored
+
+
+ITERATIVE = ("clarabel", "piqp", "proxqp")  # OSQP polishes its answer: exact at any profile it converges in
+
+
+@pytest.mark.parametrize("profile", ["default", "high_accuracy", "low_accuracy", "backend"])
+def test_every_backend_accepts_every_settings_profile(mode_qps, profile):
+    """Each profile's options are valid for every backend (a rejected option name would fail the
+    solve): every backend returns a solution of a four-legged stance QP under every profile."""
+    _, qp = mode_qps["four_legs"]
+    for name in usable_solvers():
+        sol = make_solver(name, settings=profile).solve(qp)
+        assert sol.success or name in FRAGILE, (name, profile, sol.status)
+
+
+@pytest.mark.parametrize("name", [n for n in ITERATIVE if n in usable_solvers()])
+def test_the_settings_profile_sets_the_accuracy(mode_qps, name):
+    """An iterative backend asked for 1e-9 ends closer to DAQP's (active-set, exact) optimum than the
+    same backend asked for 1e-4, in objective gap plus constraint violation: the profile reaches
+    the backend's own tolerances. (The optimal x itself is ill-determined: cond(H) ~ 5e10.)"""
+    _, qp = mode_qps["fl_br_swing"]
+    f_ref = qp.objective(make_solver("daqp").solve(qp).x)
+
+    def error(profile):
+        x = make_solver(name, settings=profile).solve(qp).x
+        return abs(qp.objective(x) - f_ref) / abs(f_ref) + qp.relative_residual(x)
+
+    err = {p: error(p) for p in ("low_accuracy", "high_accuracy")}
+    assert err["high_accuracy"] < 0.1 * err["low_accuracy"], err
+
+
+def test_a_solver_of_the_solvers_extra_that_is_missing_names_the_extra(monkeypatch):
+    """Without the osqp package, asking for 'osqp' says which extra installs it."""
+    from robots.errors import WaiterError
+    from wbc.solvers import registry
+
+    installed = {k: v for k, v in registry.candidates().items() if k != "osqp"}
+    monkeypatch.setattr(registry, "candidates", lambda: installed)
+    monkeypatch.setattr(registry, "usable_solvers", lambda: ("daqp", "clarabel"))
+    with pytest.raises(WaiterError, match=r"osqp package: pip install 'legged-waiter\[solvers\]'"):
+        registry.require_solver("osqp")

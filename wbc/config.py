@@ -29,6 +29,12 @@ class ControllerConfig:
     """
 
     solver: str = "daqp"
+    solver_settings: str = "default"
+    """A named profile of every backend's tolerances (``wbc.solvers.settings``): default |
+    high_accuracy | low_accuracy | backend; the same profile for every solver keeps a comparison fair."""
+    custom: str = ""
+    """``package.module:factory`` of a controller of one's own (``factory(robot, config)`` returns an
+    object with ``reset(estimate)`` and ``step(estimate, refs, contact)``); empty: the whole-body QP."""
     cone: str = "inner"
     cone_edges: int = 4
     object_task: str = "consistent"
@@ -86,8 +92,10 @@ class ControllerConfig:
         validate_cone(self.cone, self.cone_edges)
         if self.cone != "exact" and self.cone_edges > MAX_CONE_EDGES:
             raise ParameterError("controller.cone_edges", self.cone_edges, f"an integer k in [3, {MAX_CONE_EDGES}] (or cone = 'exact')")
+        from .solvers.settings import PROFILES
+
         for key, allowed in (("object_task", OBJECT_TASKS), ("codegen", MODES), ("terms", TERMS), ("tick", TICKS),
-                             ("on_failure", FAILURE_POLICIES)):
+                             ("on_failure", FAILURE_POLICIES), ("solver_settings", tuple(PROFILES))):
             if getattr(self, key) not in allowed:
                 raise UnknownNameError(f"controller.{key}", getattr(self, key), allowed)
         for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon", "joint_brake_acc"):
@@ -116,6 +124,8 @@ class ControllerConfig:
             raise ParameterError("controller.fallback_solvers", self.fallback_solvers, "a list of solver names, e.g. [\"clarabel\"]")
         for name in self.fallback_solvers:
             require_solver(name, soc=exact, key="controller.fallback_solvers")
+        if self.custom and ":" not in self.custom:
+            raise ParameterError("controller.custom", self.custom, "'package.module:factory' (or empty for the whole-body QP)")
         if self.tick == "fused" and self.solver != "daqp":
             raise WaiterError(f"controller.tick = 'fused' embeds DAQP in the compiled tick; controller.solver = {self.solver!r}"
                               " needs controller.tick = 'staged' (or 'auto')")

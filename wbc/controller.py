@@ -35,6 +35,8 @@ from .qp_builder import QPBuilder, VariableLayout
 from .references import CONTACT_BLOCKS, REFERENCE_BLOCKS, ContactState, References
 from .robot_terms import TermVector, make_robot_terms
 from .solvers import QPData, Solution, SolverAdapter, make_solver
+from .solvers.casadi_conic import conic_options
+from .solvers.settings import profile
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
@@ -136,7 +138,7 @@ class WholeBodyController:
         p = np.zeros(builder.n_params)
         self.post_function = builder.post_function(self._post_outputs)
         if self.fused:
-            self.function = builder.tick_function("daqp", {"error_on_fail": False}, self.post_function)
+            self.function = builder.tick_function("daqp", conic_options("daqp", cfg.solver_settings), self.post_function)
             self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p], link=daqp_link())
         else:
             self.function = builder.qp_function()
@@ -155,8 +157,8 @@ class WholeBodyController:
         first = builder.params[next(iter(CONTACT_BLOCKS))].offset
         self._p_contact = p[first : first + 12]
         self._bind_outputs()
-        self.solver = make_solver(cfg.solver, soc=exact)
-        self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact) for n in cfg.fallbacks]
+        self.solver = make_solver(cfg.solver, soc=exact, settings=cfg.solver_settings)
+        self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact, settings=cfg.solver_settings) for n in cfg.fallbacks]
         self._have_x = False
         self.out = ControlOutput(self.tau, tray_forces=self.tray_forces, ground_forces=self.ground_forces,
                                  base_force_estimate=self.obs_base_force if self.observer is not None else None)
@@ -298,7 +300,8 @@ class WholeBodyController:
     def describe(self) -> dict:
         """What the run summary records about the controller."""
         return {
-            "name": self.name, "solver": self.config.solver, "tick": "fused" if self.fused else "staged",
+            "name": self.name, "solver": self.config.solver, "solver_settings": self.config.solver_settings,
+            "solver_targets": profile(self.config.solver_settings).describe(), "tick": "fused" if self.fused else "staged",
             "codegen": self.compiled.mode, "compile_s": self.compiled.compile_time_s, "variables": self.layout.size,
             "rows": int(self.qp.b_eq.size + self.qp.l_in.size), "fallback_solves": self.fallbacks, "qp_failures": self.failures,
         }

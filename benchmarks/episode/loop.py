@@ -21,6 +21,7 @@ from wbc.controller import Controller, WholeBodyController
 from wbc.estimate import StateEstimate
 from wbc.robot_terms import make_robot_terms
 
+from ..provenance import environment
 from .hooks import TickHook, TickInfo
 from .metrics import compute_metrics
 from .perturb import Perturbations
@@ -55,6 +56,25 @@ class EpisodeResult(dict):
         return log_frame(self.log)
 
 
+def custom_controller(path: str, robot: Robot, cfg: "Config") -> Controller:
+    """The controller ``module:factory`` names (``controller.custom``): ``factory(robot, cfg)`` returns
+    an object with the :class:`~wbc.controller.Controller` protocol (``reset``, ``step``)."""
+    import importlib
+
+    from robots.errors import WaiterError
+
+    module, _, name = path.partition(":")
+    try:
+        factory = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError, ValueError) as exc:
+        raise WaiterError(f"controller.custom = {path!r}: cannot import it ({type(exc).__name__}: {exc}); "
+                          "expected 'package.module:factory', importable here") from None
+    ctrl = factory(robot, cfg)
+    if not (callable(getattr(ctrl, "reset", None)) and callable(getattr(ctrl, "step", None))):
+        raise WaiterError(f"controller.custom = {path!r} returned {type(ctrl).__name__}, which has no reset() and step()")
+    return ctrl
+
+
 class Episode:
     """One episode of ``cfg``, built and ready to run.
 
@@ -76,6 +96,8 @@ class Episode:
                                          timestep=cfg.sim.timestep, robot=robot, walk_length=cfg.scenario.walk_length)
         self.m, self.d = scene.model, scene.data
         self.estimate = StateEstimate(robot, make_robot_terms(robot, cfg.controller.terms, cfg.controller.codegen))
+        if controller is None and cfg.controller.custom:
+            controller = custom_controller(cfg.controller.custom, robot, cfg)
         if controller is None:
             controller = WholeBodyController(robot, cfg.controller, obj, terms=self.estimate.terms, tasks=tasks)
         self.controller = controller
@@ -256,6 +278,7 @@ class Episode:
             "stopped_early": bool(self.stop.reason) or interrupted,
             "stop_reason": "interrupted" if interrupted else self.stop.reason,
             "perturbations": self.perturb.describe(),
+            "environment": environment(),
             "config": cfg.to_dict(),
         })
         summary.update({k: summary["controller"].get(k, v) for k, v in (("fallback_solves", 0), ("compile_s", 0.0))})

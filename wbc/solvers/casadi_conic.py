@@ -12,16 +12,20 @@ import numpy as np
 from ..quiet import quiet_c_stdout
 from .base import QPData, RawResult, SolverAdapter
 from .rows import clip_infinite, stacked
+from .settings import backend_options
 
 PLUGIN_OPTIONS = {
-    "qpoases": {"printLevel": "none", "sparse": False, "schur": False, "hessian_type": "posdef", "error_on_fail": False},
-    "daqp": {"error_on_fail": False},
-    "osqp": {"osqp": {"verbose": False, "eps_abs": 1e-7, "eps_rel": 1e-7, "polish": True, "max_iter": 20000}, "error_on_fail": False},
-    "proxqp": {"proxqp": {"eps_abs": 1e-8}, "error_on_fail": False},
-    "piqp": {"piqp": {"verbose": False}, "error_on_fail": False},
-    "highs": {"highs": {"output_flag": False, "time_limit": 0.1, "qp_iteration_limit": 20000}, "error_on_fail": False},
-    "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
+    # options beside the settings profile: quiet, dense, OSQP's polishing
+    "qpoases": {"printLevel": "none", "sparse": False, "schur": False, "hessian_type": "posdef"},
+    "daqp": {"daqp": {}},
+    "osqp": {"osqp": {"verbose": False, "polish": True}},
+    "proxqp": {"proxqp": {}},
+    "piqp": {"piqp": {"verbose": False}},
+    "highs": {"highs": {"output_flag": False}},
+    "qrqp": {"print_iter": False, "print_header": False, "print_info": False},
 }
+UNSUPPORTED = {"daqp": {"time_limit"}, "osqp": {"time_limit"}}
+"""Profile options CasADi 3.8's interfaces to these backends do not pass on (they reject them)."""
 # CasADi 3.8.2's piqp plugin stops at its iteration limit on this project's whole-body QPs (qpsolvers'
 # piqp solves the same QPs), so it is not offered.
 BROKEN = {"piqp"}
@@ -32,21 +36,36 @@ CLIPPED = {"qpoases", "daqp", "qrqp"}  # take infinity as 1e20 / 1e30, not inf
 INFINITY = 1e20
 
 
+def conic_options(plugin: str, settings: str = "default") -> dict:
+    """The options of CasADi's conic ``plugin`` for settings profile ``settings``: the profile's
+    tolerances (in a dictionary under the plugin's name where the plugin takes its backend's own
+    options), quiet, and no exception on failure (the status is read instead)."""
+    opts = {k: dict(v) if isinstance(v, dict) else v for k, v in PLUGIN_OPTIONS.get(plugin, {}).items()}
+    tolerances = {k: v for k, v in backend_options(plugin, settings).items() if k not in UNSUPPORTED.get(plugin, ())}
+    if isinstance(opts.get(plugin), dict):
+        opts[plugin].update(tolerances)
+    else:
+        opts.update(tolerances)
+    opts["error_on_fail"] = False
+    return opts
+
+
 class CasadiConicAdapter(SolverAdapter):
     """Stacks [A_eq; A_in] with lba/uba; bounds go in lbx/ubx."""
 
-    def __init__(self, plugin: str) -> None:
+    def __init__(self, plugin: str, settings: str = "default") -> None:
         self.name = f"casadi:{plugin}"
         self.plugin = plugin
         self.supports_warm_start = plugin in WARM_STARTED
         self.noisy = plugin in NOISY
+        self.options = conic_options(plugin, settings)
         self._shape = None
 
     def _build(self, n: int, m: int) -> None:
         self._shape = (n, m)
-        opts = dict(PLUGIN_OPTIONS.get(self.plugin, {"error_on_fail": False}))
         with quiet_c_stdout():
-            self.conic = ca.conic("wbc", self.plugin, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity.dense(m, n)}, opts)
+            self.conic = ca.conic("wbc", self.plugin, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity.dense(m, n)},
+                                  self.options)
         names = [self.conic.name_in(i) for i in range(self.conic.n_in())]
         self._in = {nm: np.zeros(self.conic.nnz_in(i)) for i, nm in enumerate(names)}
         self._out = {self.conic.name_out(i): np.zeros(self.conic.nnz_out(i)) for i in range(self.conic.n_out())}

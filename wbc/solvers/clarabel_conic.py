@@ -8,6 +8,7 @@ import scipy.sparse as sp
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import equalities_first, fixed_as_equalities, one_sided
+from .settings import backend_options
 
 
 class ClarabelAdapter(SolverAdapter):
@@ -20,13 +21,11 @@ class ClarabelAdapter(SolverAdapter):
     name = "clarabel"
     supports_soc = True
 
-    def __init__(self) -> None:
+    def __init__(self, settings: str = "default") -> None:
         self.settings = clarabel.DefaultSettings()
         self.settings.verbose = False
-        # tight targets: on these QPs Clarabel then ends "AlmostSolved" with residuals ~1e-16,
-        # where its default targets leave 1e-3 violations
-        self.settings.tol_gap_abs = self.settings.tol_gap_rel = self.settings.tol_feas = 1e-10
-        self.settings.time_limit = 0.1  # s: 100 control periods
+        for key, value in backend_options("clarabel", settings).items():
+            setattr(self.settings, key, value)
 
     def _solve(self, qp: QPData, x0: np.ndarray | None) -> RawResult:
         qp = equalities_first(qp)

@@ -13,6 +13,7 @@ import numpy as np
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import clip_infinite
+from .settings import backend_options
 
 DAQP_INF = 1e30
 EQUALITY = 5
@@ -21,8 +22,9 @@ EQUALITY = 5
 class DaqpAdapter(SolverAdapter):
     name = "daqp"
 
-    def __init__(self) -> None:
+    def __init__(self, settings: str = "default") -> None:
         self._shape = None
+        self.options = backend_options("daqp", settings)
 
     def _allocate(self, n: int, me: int, mi: int) -> None:
         self._shape = (n, me, mi)
@@ -45,7 +47,7 @@ class DaqpAdapter(SolverAdapter):
         clip_infinite(bl, DAQP_INF)
         np.equal(bl, bu, out=self.sense, casting="unsafe")
         self.sense *= EQUALITY
-        x, _, flag, info = daqp.solve(np.ascontiguousarray(qp.H), qp.g, A, bu, bl, self.sense)
+        x, _, flag, info = daqp.solve(np.ascontiguousarray(qp.H), qp.g, A, bu, bl, self.sense, **self.options)
         return RawResult(x, flag > 0, "optimal" if flag > 0 else f"exitflag {flag}",
                          float(info.get("solve_time", 0.0) + info.get("setup_time", 0.0)) or None,
                          int(info.get("iterations", -1)), np.asarray(info["lam"]) if "lam" in info else None)

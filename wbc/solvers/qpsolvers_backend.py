@@ -8,18 +8,15 @@ import scipy.sparse as sp
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import equalities_first, fixed_as_equalities, one_sided
+from .settings import backend_options
 
 # Backends whose qpsolvers interface uses the initial guess.
 WARM_STARTED = {"osqp", "proxqp", "piqp", "highs", "qpalm", "gurobi", "mosek", "scs"}
 NOISY = {"highs"}  # prints a banner from C
-# Solver options: quiet, and tolerances tight enough for the closed loop.
-OPTIONS = {
-    "osqp": dict(eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polish=True, verbose=False),
-    "proxqp": dict(eps_abs=1e-8, eps_rel=0.0, max_iter=1000, verbose=False),  # bounded: an infeasible QP otherwise runs for minutes
-    "piqp": dict(verbose=False),
-    "clarabel": dict(verbose=False),
-    "highs": dict(verbose=False, log_to_console=False, output_flag=False, time_limit=0.1, qp_iteration_limit=20000),
-    "scs": dict(verbose=False, eps_abs=1e-7, eps_rel=1e-7),
+# Options beside the settings profile's tolerances: quiet, OSQP's solution polishing.
+QUIET = {
+    "osqp": dict(polish=True, verbose=False),
+    "highs": dict(verbose=False, log_to_console=False, output_flag=False),
 }
 
 
@@ -35,12 +32,12 @@ def to_qpsolvers_problem(qp: QPData) -> qpsolvers.Problem:
 class QpsolversAdapter(SolverAdapter):
     """The QP through :func:`qpsolvers.solve_problem` with the backend's name."""
 
-    def __init__(self, backend: str) -> None:
+    def __init__(self, backend: str, settings: str = "default") -> None:
         self.name = backend
         self.backend = backend
         self.supports_warm_start = backend in WARM_STARTED
         self.noisy = backend in NOISY
-        self.options = OPTIONS.get(backend, {})
+        self.options = {"verbose": False, **QUIET.get(backend, {}), **backend_options(backend, settings)}
         self.sparse = backend in qpsolvers.sparse_solvers and backend not in qpsolvers.dense_solvers
 
     def _solve(self, qp: QPData, x0: np.ndarray | None) -> RawResult:

@@ -30,6 +30,8 @@ FAMILIES: dict[str, tuple[str, str]] = {
     "casadi": ("wbc.solvers.casadi_conic", "CasadiConicAdapter"),
 }
 """The adapter families; each is imported alone (a failing import removes only that family)."""
+EXTRA_SOLVERS = {"piqp": "piqp", "proxqp": "proxsuite", "osqp": "osqp", "quadprog": "quadprog", "highs": "highspy"}
+"""Backends of the ``solvers`` extra (name: its PyPI package); DAQP and Clarabel are always installed."""
 OWN_API = ("daqp", "clarabel")
 """Backends with an adapter of their own: qpsolvers' adapter does not offer these names."""
 
@@ -43,8 +45,9 @@ def _load(family: str):
 
 
 @lru_cache(maxsize=1)
-def candidates() -> dict[str, Callable[[], SolverAdapter]]:
-    """Every solver name whose adapter family imports here, with a factory for its adapter."""
+def candidates() -> dict[str, Callable[..., SolverAdapter]]:
+    """Every solver name whose adapter family imports here, with a factory for its adapter
+    (``factory(settings="default")``, a profile of :mod:`wbc.solvers.settings`)."""
     out: dict[str, Callable[[], SolverAdapter]] = {}
     for family in OWN_API:
         cls = _load(family)
@@ -56,7 +59,7 @@ def candidates() -> dict[str, Callable[[], SolverAdapter]]:
 
         for name in sorted(qpsolvers.available_solvers):
             if name not in OWN_API:
-                out[name] = (lambda n=name: qps(n))
+                out[name] = (lambda settings="default", n=name: qps(n, settings))
     conic = _load("casadi")
     if conic is not None:
         import casadi as ca
@@ -65,7 +68,7 @@ def candidates() -> dict[str, Callable[[], SolverAdapter]]:
 
         for plugin in CANDIDATES:
             if ca.has_conic(plugin):
-                out[f"casadi:{plugin}"] = (lambda p=plugin: conic(p))
+                out[f"casadi:{plugin}"] = (lambda settings="default", p=plugin: conic(p, settings))
     return out
 
 
@@ -110,6 +113,9 @@ def supports_soc(name: str) -> bool:
 def require_solver(name: str, *, soc: bool = False, key: str = "controller.solver") -> None:
     """Raise a clear error unless ``name`` is usable here (and handles SOC cones when ``soc``)."""
     usable = usable_solvers()
+    if name not in usable and name in EXTRA_SOLVERS and name not in candidates():
+        raise WaiterError(f"{key} = {name!r} needs the {EXTRA_SOLVERS[name]} package: pip install 'legged-waiter[solvers]' "
+                          f"(usable here: {', '.join(usable)})")
     if name not in usable:
         raise UnknownNameError(key, name, usable)
     if soc and not supports_soc(name):
@@ -119,7 +125,8 @@ def require_solver(name: str, *, soc: bool = False, key: str = "controller.solve
         )
 
 
-def make_solver(name: str, *, soc: bool = False) -> SolverAdapter:
-    """The adapter for ``name``; a clear error if unknown, unusable, or without SOC when needed."""
+def make_solver(name: str, *, soc: bool = False, settings: str = "default") -> SolverAdapter:
+    """The adapter for ``name`` with settings profile ``settings``; a clear error if unknown,
+    unusable, or without SOC when needed."""
     require_solver(name, soc=soc)
-    return candidates()[name]()
+    return candidates()[name](settings)
