@@ -19,6 +19,8 @@ if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.env
 
 from robots.errors import WaiterError  # noqa: E402
 
+from .atomic import atomic_open  # noqa: E402
+
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
@@ -66,12 +68,8 @@ def output_dir(path: str | None, option: str) -> Path | None:
 
 
 def write_text_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    with atomic_open(path) as fh:
+        fh.write(text)
 
 
 def cmd_solvers(args) -> int:

@@ -39,17 +39,13 @@ def _setup():
 
 def _save(fig, out: Path, name: str) -> list[Path]:
     """PNG and SVG of ``fig``, each written beside its target and renamed (no torn figure)."""
-    import os
+    from ..atomic import atomic_open
 
     paths = []
     for ext in ("png", "svg"):
         p = out / f"{name}.{ext}"
-        tmp = p.with_name(f".{p.stem}.{os.getpid()}.tmp.{ext}")
-        try:
-            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=ext)
-            os.replace(tmp, p)
-        finally:
-            tmp.unlink(missing_ok=True)
+        with atomic_open(p, "wb") as fh:
+            fig.savefig(fh, dpi=130, bbox_inches="tight", format=ext)
         paths.append(p)
     return paths
 

@@ -17,13 +17,13 @@ import functools
 import hashlib
 import json
 import math
-import os
 import sys
 from pathlib import Path
 from typing import Any
 
 from robots.errors import WaiterError
 
+from ..atomic import atomic_open
 from ..provenance import flat_environment
 from .grid import Campaign, RunSpec
 
@@ -90,15 +90,8 @@ def is_timing_column(name: str) -> bool:
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "w") as fh:
-            json.dump(obj, fh, indent=1, default=_json_default)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    with atomic_open(path) as fh:
+        json.dump(obj, fh, indent=1, default=_json_default)
 
 
 def _json_default(x):
@@ -206,18 +199,11 @@ class CampaignStore:
         for r in rows:
             columns.extend(k for k in r if k not in columns)
         path = self.dir / "runs.csv"
-        tmp = path.with_name(f".runs.csv.{os.getpid()}.tmp")
-        try:
-            with open(tmp, "w", newline="") as fh:
-                w = csv.DictWriter(fh, fieldnames=columns)
-                w.writeheader()
-                for r in rows:
-                    w.writerow({k: _csv_value(r.get(k, "")) for k in columns})
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
+        with atomic_open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=columns)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: _csv_value(r.get(k, "")) for k in columns})
         return path
 
 

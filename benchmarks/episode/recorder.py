@@ -27,13 +27,14 @@ from them at the end.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from robots.state import matrices_to_quat_wxyz, quat_wxyz_to_matrices
+
+from ..atomic import atomic_open
 
 FLOAT64_KEYS = ("t", "object_goal")
 TIMINGS = ("tick", "estimate", "plan", "control", "solve")
@@ -160,15 +161,8 @@ def save_log(log: dict, path: str | Path) -> Path:
     for k, v in log.items():
         a = np.asarray(v)
         out[k] = a.astype(np.float32) if a.dtype == np.float64 and a.ndim >= 1 and k not in FLOAT64_KEYS else a
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "wb") as fh:  # a file object: numpy would append ".npz" to a name without it
-            np.savez_compressed(fh, **out)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    with atomic_open(path, "wb") as fh:  # a file object: numpy would append ".npz" to a name without it
+        np.savez_compressed(fh, **out)
     return path
 
 
