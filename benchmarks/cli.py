@@ -143,6 +143,25 @@ def cmd_analyze(args) -> int:
     return EXIT_OK
 
 
+def cmd_compare(args) -> int:
+    from .campaign.analysis import compare
+
+    out = output_file(args.out, "--out")
+    campaigns = {}
+    for item in args.campaigns:
+        label, sep, directory = item.partition("=")
+        if not sep or not label or not directory:
+            raise WaiterError(f"compare: {item!r} is not LABEL=DIR (e.g. consistent=results/paper)")
+        campaigns[label] = directory
+    table, text = compare(campaigns)
+    if out:
+        write_text_atomic(out, text + "\n")
+        with atomic_open(out.with_suffix(".csv")) as fh:
+            table.to_csv(fh, index=False)
+    print(text)
+    return EXIT_OK
+
+
 def cmd_plot(args) -> int:
     from .campaign.plots import plot_campaign
 
@@ -211,6 +230,7 @@ EXAMPLES = {
                  "waiter campaign quick --retry-failed --out runs/quick"],
     "config": ["waiter config --set planner.name=ocp > my.toml && waiter run my.toml"],
     "analyze": ["waiter analyze results/paper"],
+    "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
     "plot": ["waiter plot results/paper"],
     "export-c": ["waiter export-c --out build/wbc_c"],
 }
@@ -272,6 +292,10 @@ def build_parser() -> argparse.ArgumentParser:
     a = add("analyze", "ANOVA, normality and pairwise tests of a campaign (Markdown + CSV in DIR/analysis/)")
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
     a.set_defaults(func=cmd_analyze)
+    m = add("compare", "the ANOVAs of campaigns over the same factors side by side (F, p, direction per source)")
+    m.add_argument("campaigns", nargs="+", metavar="LABEL=DIR", help="a label and a campaign directory, two or more")
+    m.add_argument("--out", metavar="FILE", help="also write the table as Markdown at FILE and as CSV beside it")
+    m.set_defaults(func=cmd_compare)
     p = add("plot", "the campaign's figures (PNG + SVG) in DIR/plots/")
     p.add_argument("dir", help="campaign directory (holds runs.csv)")
     p.set_defaults(func=cmd_plot)

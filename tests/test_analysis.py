@@ -71,7 +71,64 @@ def test_pairwise_differences_and_normality(tmp_path):
     assert not side["significant"]
     nrm = pd.read_csv(tmp_path / "analysis" / "normality.csv").set_index("metric")
     assert nrm.loc["R", "normal_at_alpha"]  # Gaussian noise by construction
-    assert 0.0 <= nrm.loc["R", "ks_statistic"] <= 1.0
+    assert 0.0 <= nrm.loc["R", "lilliefors_statistic"] <= 1.0 and 0.0 < nrm.loc["R", "shapiro_w"] <= 1.0
+    eff = pd.read_csv(tmp_path / "analysis" / "effects.csv").set_index("factor")
+    assert eff.loc["object.friction", "kruskal_significant"] and eff.loc["object.friction", "direction"] == "increasing"
+    assert eff.loc["object.friction", "agree"]
+
+
+def test_normality_tests_hold_their_level_and_reject_heavy_tails():
+    """On normal samples of a campaign's size (n = 135) Lilliefors rejects at about alpha (a plain
+    KS test with estimated parameters would almost never reject), and a Student-t(2) sample is
+    rejected most of the time."""
+    from benchmarks.campaign.analysis import ALPHA, normality
+    from statsmodels.stats.diagnostic import lilliefors
+
+    rng = np.random.default_rng(0)
+    trials = 400
+    normal = [lilliefors(rng.normal(3.0, 2.0, 135), pvalmethod="table")[1] < ALPHA for _ in range(trials)]
+    rate = np.mean(normal)
+    assert abs(rate - ALPHA) < 3 * np.sqrt(ALPHA * (1 - ALPHA) / trials), rate  # within 3 standard errors
+    heavy = [not normality(rng.standard_t(2, 135))["normal_at_alpha"] for _ in range(100)]
+    assert np.mean(heavy) > 0.8
+
+
+def test_kruskal_wallis_flags_an_effect_the_anova_misses_on_outliers(tmp_path):
+    """A shift of the median with a few huge outliers: the rank test sees the effect, the F test's
+    error term is inflated by the outliers; the table reports the disagreement."""
+    rng = np.random.default_rng(5)
+    rows = []
+    for mu, shift in ((0.4, 0.0), (0.7, 0.5), (1.0, 1.0)):
+        for d in (0.06, 0.1):
+            for r in range(10):
+                y = shift + rng.normal(0, 0.2)
+                rows.append({"run_index": len(rows), "object.friction": mu, "object.side": d, "R": y, "success": True})
+    df = pd.DataFrame(rows)
+    df.loc[[0, 25, 47], "R"] += [200.0, -150.0, 180.0]
+    df.to_csv(tmp_path / "runs.csv", index=False)
+    (tmp_path / "campaign.json").write_text(json.dumps({"name": "outliers", "factors": ["object.friction", "object.side"]}))
+    analyze(tmp_path)
+    eff = pd.read_csv(tmp_path / "analysis" / "effects.csv").set_index("factor")
+    row = eff.loc["object.friction"]
+    assert row["kruskal_significant"] and not row["anova_significant"] and not row["agree"]
+    nrm = pd.read_csv(tmp_path / "analysis" / "normality.csv").set_index("metric")
+    assert not nrm.loc["R", "normal_at_alpha"]
+
+
+def test_compare_puts_two_campaigns_side_by_side(tmp_path):
+    from benchmarks.campaign.analysis import compare
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir(), b.mkdir()
+    _synthetic(a, reps=5, seed=6)
+    df = _synthetic(b, reps=5, seed=7)
+    df["R"] = 0.3 + np.random.default_rng(8).normal(0, 0.02, len(df)) + np.where(df["object.side"] > 0.08, 0.1, 0.0)
+    df.to_csv(b / "runs.csv", index=False)
+    table, text = compare({"A": a, "B": b})
+    r = table[(table["metric"] == "R")].set_index("source")
+    assert r.loc["object.friction", "A significant"] and not r.loc["object.friction", "B significant"]
+    assert r.loc["object.side", "B significant"] and r.loc["object.side", "B direction"] == "increasing"
+    assert "object.friction:object.side" in r.index and "| R | object.friction |" in text
 
 
 def test_analysis_of_a_missing_directory_is_a_clear_error(tmp_path):

@@ -96,3 +96,22 @@ def test_simulator_tray_wrench_is_what_moves_the_object(default_course):
     # forces differ by its tolerance (a tick or two of the course, 3e-3 N or 1e-4 N m)
     assert newton.mean() > 0.999, np.flatnonzero(~newton)[:10]
     assert euler.mean() > 0.999, np.flatnonzero(~euler)[:10]
+
+
+@pytest.mark.slow
+def test_paper_object_task_carries_the_object():
+    """The paper's formulation ((11) hard with the PD-corrected y, (8) in the cost) carries the cube
+    over the course, and its QP tray forces stay within 3 % of the simulator's in robustness."""
+    s = run_episode(load_config(None, ["controller.object_task=paper"]))
+    assert s["success"], s["status"]
+    assert s["slip_max_m"] < 0.005
+    assert abs(s["R_sim"] - s["R"]) < 0.03 * s["R_sim"]
+
+
+@pytest.mark.slow
+def test_literal_paper_object_task_loses_the_object():
+    """(11) with the feed-forward acceleration alone has no feedback on the tray's pose: the tray
+    drifts from its reference and the cube slides off within the first seconds of the walk."""
+    s = run_episode(load_config(None, ["controller.object_task=paper_literal"]))
+    assert not s["success"] and s["status"] in ("slip", "drop")
+    assert s["slip_max_m"] > 0.005

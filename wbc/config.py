@@ -40,6 +40,9 @@ class ControllerConfig:
     object_task: str = "consistent"
     ground_friction: float = 0.3
     rate_hz: float = 1000.0
+    velocity_filter_hz: float = 0.0
+    """Cut-off (Hz) of the state estimate's first-order low-pass on the measured velocities (joints
+    and base twist); 0: the measurements as they come."""
     observer: bool = True
     observer_gain: float = 20.0
     """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
@@ -72,15 +75,26 @@ class ControllerConfig:
     kd_object: list = field(default_factory=lambda: [50.0] * 6)
     kp_swing: float = 250.0
     kd_swing: float = 50.0
+    kd_stance: float = 30.0
+    """Damping (1/s) in (10) of the horizontal and upward velocity of a foot the schedule holds in
+    stance while it touches nothing (it slid off a block's rim, or has not landed yet): J v_dot +
+    J_dot v = -kd_stance J v (0: (10) as written, and such a foot keeps its velocity). On 6 perturbed
+    seeds of the default course: 3 falls without it (w_swing 300 or 1000), none with 30, 3 with 60."""
     q_com: list = field(default_factory=lambda: [50.0] * 6)
-    q_object: list = field(default_factory=lambda: [1000.0] * 3 + [10000.0] * 3)
-    """Weights of (8) on G F_c - F_b,ref (object_task = paper), wrench units."""
+    q_object: list = field(default_factory=lambda: [1e4] * 3 + [1e5] * 3)
+    """Weights of (8) on G F_c - F_b,ref (object_task = paper, paper_literal), wrench units: ten times
+    the paper's public values (1e3, 1e4), with which the QP's tray forces fall short of the real ones
+    in every swing (the forces are free in the dynamics, tied to the motion only by this cost) until
+    the joints diverge at 8.7 s on the default course."""
     q_object_acc: list = field(default_factory=lambda: [1e4] * 3 + [1e4] * 3)
     """Weights on a - y, the tray's acceleration error (object_task = consistent): the tray's own
     rotation must be tracked stiffly (a cube rocks on its edges otherwise), which an M_b-scaled
     weight (inertia ~ 3e-4 kg m^2) would not do."""
-    w_swing: float = 1000.0
-    """Weight of the swing feet's acceleration error (the softened (14))."""
+    w_swing: float = 300.0
+    """Weight of the swing feet's acceleration error (the softened (14)). A swinging leg's joints run
+    at their speed limit (6 rad/s) in every step of the trot, where the hard joint bounds stop them:
+    then this cost pulls the trunk to move the foot: with 1e4 the robot falls on the default course,
+    with 1000 (and kd_stance = 0) its slip is 1.46 mm against 0.71 with 300."""
     w_acc: float = 1e-3
     w_force: float = 1e-4
     joint_limit_horizon: float = 0.01
@@ -100,7 +114,7 @@ class ControllerConfig:
                 raise UnknownNameError(f"controller.{key}", getattr(self, key), allowed)
         for key in ("ground_friction", "rate_hz", "observer_gain", "residual_tol", "joint_limit_horizon", "joint_brake_acc"):
             require_positive(f"controller.{key}", getattr(self, key))
-        for key in ("kp_swing", "kd_swing", "w_swing", "w_acc", "w_force"):
+        for key in ("kp_swing", "kd_swing", "kd_stance", "w_swing", "w_acc", "w_force", "velocity_filter_hz"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ParameterError(f"controller.{key}", v, "a finite number >= 0")

@@ -119,11 +119,11 @@ class WholeBodyController:
         self.tasks: list[QPTask] = [
             FloatingBaseDynamics(),
             TorqueLimits(robot.limits.effort),
-            FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing),
+            FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing, cfg.kd_stance),
             self.cones,
             CentroidalWrench(robot.mass, cfg.kp_com + cfg.kp_base, cfg.kd_com + cfg.kd_base, cfg.q_com),
             ObjectTask(cfg.object_task, self.obj.mass, self.obj.inertia, cfg.kp_object, cfg.kd_object,
-                       cfg.q_object if cfg.object_task == "paper" else cfg.q_object_acc),
+                       cfg.q_object if cfg.object_task != "consistent" else cfg.q_object_acc),
             JointLimitBounds(robot.limits, robot.leg_of_joint, cfg.joint_limit_horizon, cfg.joint_brake_acc),
             Regularization(cfg.w_acc, cfg.w_force),
             *tasks,
@@ -223,7 +223,7 @@ class WholeBodyController:
         self._p_refs[:] = refs.vector
         self._p_contact[:] = contact.packed()
         if self._per_tick:
-            ctx = TickContext(estimate.terms, refs, contact)
+            ctx = TickContext(estimate.terms, refs, contact, estimate.foot_contact)
             for task in self._per_tick:
                 task.update(ctx, self.params)
         out = self.out

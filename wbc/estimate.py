@@ -22,7 +22,7 @@ class StateEstimate:
     views into those arrays (no copies): they change when the next tick is written.
     """
 
-    def __init__(self, robot: Robot, terms: TermVector) -> None:
+    def __init__(self, robot: Robot, terms: TermVector, velocity_filter_hz: float = 0.0, dt: float = 1e-3) -> None:
         self.robot = robot
         self.terms = terms
         self.t = 0.0
@@ -30,9 +30,19 @@ class StateEstimate:
         self.v = np.zeros(robot.nv)
         self.q[6] = 1.0
         self.foot_contact = np.ones(4, dtype=bool)
+        # first-order low-pass of the measured velocities: v_f += a (v - v_f), a = 1 - exp(-2 pi f_c dt)
+        self._alpha = 1.0 - np.exp(-2.0 * np.pi * velocity_filter_hz * dt) if velocity_filter_hz > 0 else 1.0
+        self._v_filtered: np.ndarray | None = None
 
     def update(self) -> None:
-        """Evaluate the robot terms at this tick's (q, v)."""
+        """Filter the measured velocities (when a cut-off is set) and evaluate the robot terms at this
+        tick's (q, v)."""
+        if self._alpha < 1.0:
+            if self._v_filtered is None:
+                self._v_filtered = self.v.copy()
+            else:
+                self._v_filtered += self._alpha * (self.v - self._v_filtered)
+                self.v[:] = self._v_filtered
         self.terms.update(self.q, self.v)
 
     @property

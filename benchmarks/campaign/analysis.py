@@ -5,7 +5,15 @@ with more than one level, and ``variant``):
 
 - an ANOVA (statsmodels OLS, type-II sums of squares) with the main effects and every two-factor
   interaction (the paper's two-way ANOVA; with one factor it is one-way), alpha = 0.05;
-- a one-sample Kolmogorov-Smirnov test of the standardised model residuals against N(0, 1);
+- normality of the model residuals: Lilliefors' test (Kolmogorov-Smirnov with the mean and spread
+  estimated from the residuals, statsmodels; the verdict) and Shapiro-Wilk (a second opinion). A plain KS test of residuals
+  standardised with their own mean and spread against N(0, 1) almost never rejects (its null
+  distribution assumes known parameters), so it is not used;
+- a rank-based check of each main effect that needs no normality: Kruskal-Wallis over the factor's
+  levels (marginal over the other factors), reported beside the ANOVA's F test with whether the two
+  agree at alpha;
+- the direction of each main effect (the level means in the levels' order: increasing, decreasing
+  or not monotone);
 - for each factor, Tukey-Kramer HSD pairwise comparisons of its levels on the ANOVA model's error
   term (family-wise error rate alpha = 0.05) with the estimated differences of means and their
   confidence intervals.
@@ -104,14 +112,48 @@ def anova_table(df: pd.DataFrame, metric: str, factors: list[str]):
     return table[["df", "sum_sq", "mean_sq", "F", "p", "significant"]], model
 
 
-def normality(model) -> dict:
-    """One-sample Kolmogorov-Smirnov test of the standardised residuals against N(0, 1)."""
+def normality(residuals) -> dict:
+    """Lilliefors' test (the normal's mean and variance estimated from the sample) and Shapiro-Wilk
+    of a model's residuals; ``normal_at_alpha``: Lilliefors does not reject at ``ALPHA`` (Shapiro-Wilk
+    is the second opinion; with both as a joint verdict the false rejection rate would be ~2 alpha)."""
+    from scipy import stats
+    from statsmodels.stats.diagnostic import lilliefors
+
+    r = np.asarray(residuals, float)
+    if r.size < 4 or not r.std() > 0:
+        return {"n": int(r.size), "lilliefors_statistic": np.nan, "lilliefors_p": np.nan, "shapiro_w": np.nan,
+                "shapiro_p": np.nan, "normal_at_alpha": False}
+    d, p_l = lilliefors(r, dist="norm", pvalmethod="table")
+    w, p_s = stats.shapiro(r)
+    return {"n": int(r.size), "lilliefors_statistic": float(d), "lilliefors_p": float(p_l), "shapiro_w": float(w),
+            "shapiro_p": float(p_s), "normal_at_alpha": bool(p_l >= ALPHA)}
+
+
+def main_effects(df: pd.DataFrame, metric: str, factors: list[str], anova: pd.DataFrame) -> pd.DataFrame:
+    """Per factor: the ANOVA's F and p, Kruskal-Wallis' H and p over the factor's levels, whether the
+    two agree at ``ALPHA``, and the direction of the effect from the level means."""
     from scipy import stats
 
-    r = np.asarray(model.resid, float)
-    z = (r - r.mean()) / r.std(ddof=1) if r.std(ddof=1) > 0 else r
-    res = stats.kstest(z, "norm")
-    return {"n": int(r.size), "ks_statistic": float(res.statistic), "p": float(res.pvalue), "normal_at_alpha": bool(res.pvalue >= ALPHA)}
+    data = _model_data(df, metric, factors)
+    rows = []
+    for i, f in enumerate(factors):
+        groups = data.groupby(f"f{i}")["y"]
+        levels = sorted(groups.groups, key=_level_key)
+        samples = [groups.get_group(lv).to_numpy() for lv in levels]
+        try:
+            h, p_kw = stats.kruskal(*samples)
+        except ValueError:  # every value identical
+            h, p_kw = np.nan, np.nan
+        means = np.array([x.mean() for x in samples])
+        steps = np.diff(means)
+        direction = "increasing" if (steps > 0).all() else "decreasing" if (steps < 0).all() else "not monotone"
+        F, p = (float(anova.loc[f, "F"]), float(anova.loc[f, "p"])) if f in anova.index else (np.nan, np.nan)
+        agree = (p < ALPHA) == (p_kw < ALPHA) if np.isfinite(p) and np.isfinite(p_kw) else np.nan
+        rows.append({"metric": metric, "factor": f, "F": F, "p": p, "anova_significant": p < ALPHA,
+                     "kruskal_H": float(h), "kruskal_p": float(p_kw), "kruskal_significant": p_kw < ALPHA,
+                     "agree": agree, "direction": direction,
+                     "level_means": " / ".join(f"{lv}: {m:.4g}" for lv, m in zip(levels, means))})
+    return pd.DataFrame(rows)
 
 
 def pairwise(model, factor_index: int, factor: str) -> pd.DataFrame | None:
@@ -188,7 +230,7 @@ def analyze(directory: str | Path) -> str:
     cells = cell_summary(df, factors)
     cells.to_csv(out / "cells.csv", index=False)
     md += ["## Cells (mean, standard deviation, success rate)", "", markdown(cells), ""]
-    norm_rows, pair_tables = [], []
+    norm_rows, pair_tables, effect_tables = [], [], []
     for metric, label in METRICS.items():
         if metric not in df:
             continue
@@ -200,10 +242,15 @@ def analyze(directory: str | Path) -> str:
         safe = metric.replace(".", "_")
         table.to_csv(out / f"anova_{safe}.csv")
         md += [f"ANOVA (type II, alpha = {ALPHA}):", "", markdown(table.reset_index()), ""]
-        nrm = {"metric": metric, **normality(model)}
+        nrm = {"metric": metric, **normality(model.resid)}
         norm_rows.append(nrm)
-        md += [f"Kolmogorov-Smirnov on the standardised residuals: D = {nrm['ks_statistic']:.3f}, p = {nrm['p']:.3g}"
-               f" ({'consistent with' if nrm['normal_at_alpha'] else 'not'} normal at alpha = {ALPHA}).", ""]
+        md += [f"Normality of the residuals: Lilliefors D = {nrm['lilliefors_statistic']:.3f}, p = {nrm['lilliefors_p']:.3g};"
+               f" Shapiro-Wilk W = {nrm['shapiro_w']:.3f}, p = {nrm['shapiro_p']:.3g}"
+               f" (Lilliefors: {'consistent with' if nrm['normal_at_alpha'] else 'not'} normal at alpha = {ALPHA}).", ""]
+        eff = main_effects(df, metric, factors, table)
+        effect_tables.append(eff)
+        md += ["Main effects, ANOVA beside Kruskal-Wallis (rank-based, no normality assumed):", "",
+               markdown(eff.drop(columns=["metric"])), ""]
         for i, f in enumerate(factors):
             pw = pairwise(model, i, f)
             if pw is None:
@@ -215,6 +262,48 @@ def analyze(directory: str | Path) -> str:
         pd.DataFrame(norm_rows).to_csv(out / "normality.csv", index=False)
     if pair_tables:
         pd.concat(pair_tables).to_csv(out / "pairwise.csv", index=False)
+    if effect_tables:
+        pd.concat(effect_tables).to_csv(out / "effects.csv", index=False)
     text = "\n".join(md)
     (out / "analysis.md").write_text(text + "\n")
     return text
+
+
+def compare(campaigns: dict[str, str | Path]) -> tuple[pd.DataFrame, str]:
+    """Side by side, the ANOVAs of campaigns over the same factors (e.g. the paper's grid under two
+    object-task formulations): one row per metric and source (main effects and two-factor
+    interactions), per campaign F, p, significant and, for main effects, the direction and
+    Kruskal-Wallis' verdict; plus each campaign's outcome counts. Returns (table, Markdown)."""
+    from robots.errors import WaiterError
+
+    if len(campaigns) < 2:
+        raise WaiterError("compare needs at least two campaigns (LABEL=DIR each)")
+    wide, outcomes = None, []
+    for label, directory in campaigns.items():
+        df, info = load_runs(directory)
+        factors = active_factors(df, info)
+        counts = df["status"].value_counts().to_dict() if "status" in df else {}
+        outcomes.append(f"- **{label}** (`{directory}`): {len(df)} runs, "
+                        + ", ".join(f"{k} {v}" for k, v in sorted(counts.items(), key=lambda kv: -kv[1])))
+        rows = []
+        for metric in METRICS:
+            if metric not in df:
+                continue
+            table, _ = anova_table(df, metric, factors)
+            if table is None:
+                continue
+            eff = main_effects(df, metric, factors, table).set_index("factor")
+            for source, r in table.drop(index="Residual", errors="ignore").iterrows():
+                e = eff.loc[source] if source in eff.index else None
+                rows.append({"metric": metric, "source": source, f"{label} F": r["F"], f"{label} p": r["p"],
+                             f"{label} significant": bool(r["p"] < ALPHA),
+                             f"{label} direction": e["direction"] if e is not None else "",
+                             f"{label} Kruskal-Wallis p": e["kruskal_p"] if e is not None else np.nan})
+        part = pd.DataFrame(rows)
+        wide = part if wide is None else wide.merge(part, on=["metric", "source"], how="outer")
+    wide["metric"] = pd.Categorical(wide["metric"], list(METRICS))
+    wide = wide.sort_values(["metric", "source"], key=lambda c: c.map(lambda x: (x.count(":"), x)) if c.name == "source" else c)
+    md = ["# Campaigns compared", "", *outcomes, "",
+          f"Type-II ANOVA per campaign (alpha = {ALPHA}); direction of the level means for main effects; "
+          "Kruskal-Wallis p for main effects (rank-based).", "", markdown(wide.astype({"metric": str}), ".3g")]
+    return wide, "\n".join(md)

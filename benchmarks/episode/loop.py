@@ -95,7 +95,8 @@ class Episode:
         self.scene = scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction,
                                          timestep=cfg.sim.timestep, robot=robot, walk_length=cfg.scenario.walk_length)
         self.m, self.d = scene.model, scene.data
-        self.estimate = StateEstimate(robot, make_robot_terms(robot, cfg.controller.terms, cfg.controller.codegen))
+        self.estimate = StateEstimate(robot, make_robot_terms(robot, cfg.controller.terms, cfg.controller.codegen),
+                                      cfg.controller.velocity_filter_hz, 1.0 / cfg.controller.rate_hz)
         if controller is None and cfg.controller.custom:
             controller = custom_controller(cfg.controller.custom, robot, cfg)
         if controller is None:

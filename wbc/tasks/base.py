@@ -30,6 +30,8 @@ class TickContext:
     terms: "TermVector"
     refs: "References"
     contact: "ContactState"
+    foot_contact: np.ndarray
+    """The feet touching the ground in this tick's measurement (4 booleans, fl, fr, bl, br)."""
 
 
 class QPTask(ABC):

@@ -1,13 +1,18 @@
-"""The object task in its two forms: ``consistent`` (default) and ``paper`` ((8) + (11)).
+"""The object task in three forms: ``consistent`` (default), ``paper`` ((8) + (11)) and ``paper_literal``.
 
 Object dynamics (1) in {B}: F_b = M_b a + C_b V + N_b with a the spatial acceleration of {B}
 (LOCAL), M_b = diag(m I3, I_b), C_b V = [m w x v; w x I_b w], N_b = [-m R^T g; 0], and
 F_b = G F_c (2) from the four vertex forces.
 
-- ``paper``: (11) J_B v_dot + J_dot_B v = V_dot_ref as a hard equality, and (8)
-  || G F_c - F_b,ref ||_Q2 in the cost, F_b,ref = M_b y + C_b V + N_b. The tray's motion is imposed
-  without feedback and the QP's tray forces F_c are decision variables not tied to that motion:
-  Lambda_b >= 0 then bounds forces that need not be the ones that act.
+- ``paper``: (11) J_B v_dot + J_dot_B v = y as a hard equality, with y the PD-corrected desired
+  acceleration y = V_dot_ref + K_d E_dot + K_p E (the paper calls the right-hand side of (11) "the
+  desired object acceleration"), and (8) || G F_c - F_b,ref ||_Q2 in the cost, F_b,ref = M_b y +
+  C_b V + N_b. The QP's tray forces F_c are decision variables tied to the motion only through the
+  cost: Lambda_b >= 0 then bounds forces that need not be exactly the ones that act.
+- ``paper_literal``: as ``paper`` but (11) imposes the reference's feed-forward acceleration
+  V_dot_ref alone, and y enters only (8). Nothing feeds the tray's pose error back into its motion,
+  so the tray drifts from its reference (on the default course the object is lost after ~3 s): kept
+  as a documented variant, not as a controller to use.
 - ``consistent``: the object rides on the tray, so its contact wrench is what its motion needs:
   G F_c = M_b (J_B v_dot + J_dot_B v) + C_b V + N_b is a hard equality, and the tracking moves into
   the cost as || J_B v_dot + J_dot_B v - y ||_Q2 (the softened (11), with feedback
@@ -28,7 +33,7 @@ import numpy as np
 from ..symbolic import log_so3, quat_wxyz_to_matrix
 from .base import GRAVITY, QPTask
 
-OBJECT_TASKS = ("consistent", "paper")
+OBJECT_TASKS = ("consistent", "paper", "paper_literal")
 
 
 class ObjectTask(QPTask):
@@ -63,8 +68,11 @@ class ObjectTask(QPTask):
             qp.add_equality(sym.F_b - (Mdiag * sym.a_obj + bias))
             qp.add_cost(sym.a_obj - y, Q)
         else:
-            a_ref = ca.vertcat(ca.mtimes(R.T, ref[:, 2]) - ca.cross(w_loc, v_loc), ca.mtimes(R.T, wref[:, 1]))
-            qp.add_equality(sym.a_obj - a_ref)
+            if self.form == "paper":
+                qp.add_equality(sym.a_obj - y)
+            else:
+                a_ref = ca.vertcat(ca.mtimes(R.T, ref[:, 2]) - ca.cross(w_loc, v_loc), ca.mtimes(R.T, wref[:, 1]))
+                qp.add_equality(sym.a_obj - a_ref)
             qp.add_cost(sym.F_b - (Mdiag * y + bias), Q)
 
     def setup(self, params) -> None:
