@@ -29,6 +29,10 @@ class PlannerConfig:
     stance_time: float = 0.15
     swing_time: float = 0.115
     step_height: float = 0.05
+    adapt_gait: bool = True
+    """When the trot's swing would need more than 95 % of the leg joints' speed limit at ``speed``
+    (planners/gait_limits.py), lengthen the swing and shorten the four-leg stance until it does not;
+    ``false``: refuse such a speed. A speed no timing carries is refused either way."""
     com_drop: float = 0.05
     """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
     raibert_gain: float = 0.5

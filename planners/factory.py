@@ -11,6 +11,7 @@ from robots.scenes import Scene
 from .base import Planner, StandPlanner
 from .config import PlannerConfig
 from .gait import TrotScheduler
+from .gait_limits import fit_gait
 from .object_path import plan_object_path
 from .walking import WalkingPlanner
 
@@ -36,8 +37,12 @@ def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.n
     else:
         traj = plan_object_path(cfg.name, course, o.side, cfg.speed, clearance=cfg.clearance,
                                 start_delay_s=cfg.start_delay, ramp_s=cfg.ramp)
-    gait = TrotScheduler(cfg.stance_time, cfg.swing_time, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
+    direction = np.subtract(course.object_goal, course.object_start)
+    timing = fit_gait(scene.robot, scene.q_start, direction, cfg.speed, cfg.stance_time, cfg.swing_time, cfg.step_height,
+                      adapt=cfg.adapt_gait)
+    gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
     planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,
                              raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S)
     planner.name = cfg.name
+    planner.gait_timing = timing
     return planner

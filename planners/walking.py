@@ -55,6 +55,8 @@ class WalkingPlanner(Planner):
         self._swing_key: tuple | None = None
         self._swing_tab: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._stance_prev = np.ones(4, dtype=bool)
+        self.gait_timing = None
+        """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
 
     @property
     def duration(self) -> float:
@@ -142,4 +144,8 @@ class WalkingPlanner(Planner):
         return r, contact
 
     def describe(self) -> dict:
-        return {**super().describe(), "early_touchdowns": self.gait.early_touchdowns, "late_touchdowns": self.gait.late_touchdowns}
+        out = {**super().describe(), "early_touchdowns": self.gait.early_touchdowns, "late_touchdowns": self.gait.late_touchdowns,
+               "stance_s": self.gait.stance_s, "swing_s": self.gait.swing_s}
+        if self.gait_timing is not None:
+            out.update(gait_adapted=self.gait_timing.adapted, peak_swing_joint_speed_estimate=self.gait_timing.peak_joint_speed)
+        return out

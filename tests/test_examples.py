@@ -72,3 +72,31 @@ def test_the_solver_comparison_example_runs_and_writes_its_table_and_figure(tmp_
     # the same QP solved by two solvers: the same closed loop to within the solvers' tolerances
     assert table.loc["daqp", "R_sim"] == pytest.approx(table.loc["piqp", "R_sim"], rel=1e-3)
     assert (out / "comparison.png").stat().st_size > 10_000
+
+
+def test_a_campaign_of_a_custom_controller_redoes_its_runs_when_its_module_changes(tmp_path, monkeypatch):
+    """A campaign runs a controller of one's own like the QP (rows, metrics, provenance); the rows'
+    code digest covers that controller's module, so editing it makes a resume redo the runs instead
+    of keeping results of the old controller."""
+    import shutil
+
+    from benchmarks.campaign import load_campaign, run_campaign
+    from benchmarks.campaign.store import _custom_digest, code_digest
+
+    mod = tmp_path / "my_pd.py"
+    shutil.copy(EXAMPLES / "pd_standing.py", mod)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path))
+    f = tmp_path / "mine.toml"
+    f.write_text('[campaign]\nname = "mine"\nrepetitions = 2\n[base]\nscenario.name = "stand"\n'
+                 'scenario.duration = 0.3\ncontroller.custom = "my_pd:make"\n')
+    campaign = load_campaign(str(f))
+    store = run_campaign(campaign, str(tmp_path / "out"), jobs=1, progress=False)
+    df = pd.read_csv(store.dir / "runs.csv")
+    assert len(df) == 2 and df["success"].all() and (df["slip_max_m"] < 1e-3).all()
+    first = set(df["code_digest"])
+    assert len(first) == 1 and first != {code_digest()}
+    assert all(store.done(s) for s in campaign.runs())
+    mod.write_text(mod.read_text() + "\n# an edit of the controller\n")
+    _custom_digest.cache_clear()
+    assert not any(store.done(s) for s in campaign.runs())

@@ -76,10 +76,9 @@ class ControllerConfig:
     kp_swing: float = 250.0
     kd_swing: float = 50.0
     kd_stance: float = 30.0
-    """Damping (1/s) in (10) of the horizontal and upward velocity of a foot the schedule holds in
-    stance while it touches nothing (it slid off a block's rim, or has not landed yet): J v_dot +
-    J_dot v = -kd_stance J v (0: (10) as written, and such a foot keeps its velocity). On 6 perturbed
-    seeds of the default course: 3 falls without it (w_swing 300 or 1000), none with 30, 3 with 60."""
+    """Braking gain (1/s) of a foot the schedule holds in stance while it touches nothing (it slid off
+    a block's rim, or has not landed yet): its horizontal and upward velocity is braked by a cost
+    instead of (10) (wbc/tasks/feet.py); 0: such a foot keeps its velocity."""
     q_com: list = field(default_factory=lambda: [50.0] * 6)
     q_object: list = field(default_factory=lambda: [1e4] * 3 + [1e5] * 3)
     """Weights of (8) on G F_c - F_b,ref (object_task = paper, paper_literal), wrench units: ten times

@@ -62,6 +62,28 @@ def code_digest() -> str:
     return h.hexdigest()[:12]
 
 
+@functools.cache
+def _custom_digest(custom: str) -> str:
+    """Hash of the source file of ``controller.custom``'s module ('' when it cannot be found)."""
+    import importlib.util
+
+    try:
+        found = importlib.util.find_spec(custom.partition(":")[0])
+    except (ImportError, ValueError):
+        return ""
+    origin = Path(found.origin) if found is not None and found.origin else None
+    return hashlib.sha256(origin.read_bytes()).hexdigest()[:12] if origin is not None and origin.is_file() else ""
+
+
+def run_digest(spec: RunSpec) -> str:
+    """:func:`code_digest`, extended by the source of the run's own controller (``controller.custom``)
+    when it has one: a change of that module redoes the run like a change of this project's code."""
+    custom = spec.config.get("controller", {}).get("custom", "")
+    if not custom:
+        return code_digest()
+    return hashlib.sha256(f"{code_digest()}:{custom}:{_custom_digest(custom)}".encode()).hexdigest()[:12]
+
+
 def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
     """The flat ``runs.csv`` row of a finished run."""
     row: dict[str, Any] = {"run_index": spec.index, "run_id": spec.run_id, "variant": spec.variant, **spec.swept}
@@ -74,7 +96,7 @@ def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
         for stat, v in stats.items():
             row[f"stage_us.{stage}.{stat}"] = v
     row["config_hash"] = spec.run_id
-    row["code_digest"] = code_digest()
+    row["code_digest"] = run_digest(spec)
     row.update(flat_environment())
     return row
 
@@ -153,7 +175,7 @@ class CampaignStore:
         """A result of this run made by the current code exists (older code's results are redone, and
         with ``retry_failed`` so are runs that did not finish)."""
         result = self.result(spec)
-        if result is None or result["row"].get("code_digest") != code_digest():
+        if result is None or result["row"].get("code_digest") != run_digest(spec):
             return False
         return not (retry_failed and result["row"].get("status") in RUN_FAILURES)
 
@@ -175,7 +197,7 @@ class CampaignStore:
         n = 0
         for spec in specs:
             src = read_result(other / "runs" / f"{spec.run_id}.json")
-            if self.done(spec) or src is None or src["row"].get("code_digest") != code_digest():
+            if self.done(spec) or src is None or src["row"].get("code_digest") != run_digest(spec):
                 continue
             src_row = src.pop("row")
             row = summary_row(spec, {})  # this campaign's index, variant and swept columns, in order

@@ -11,13 +11,16 @@ from .base import QPTask
 class FootContacts(QPTask):
     """One two-sided row per foot, J_i v_dot + J_dot_i v in [lo_i, hi_i], and a swing cost.
 
-    Stance (s_i = 1): lo_i = hi_i = -k_i J_i v, (10) with a damping of the foot's velocity (the row is
-    an equality of that tick): k_i = 0 while the foot touches the ground (there it is (10) as
-    written) and ``kd_stance`` while the schedule says stance but the simulator reports no contact
-    (a foot that has not reached the ground yet, or has lost it): (10) alone would let such a foot
-    keep its velocity for as long as the stance lasts, and fly away. Only its horizontal and upward
-    velocity is braked: a foot still descending to the ground keeps descending. Its reaction force, free inside its cone, has a minimum normal force
-    (``f_min``) and a maximum (``f_max``, ramped around lift-off and touchdown by the scheduler).
+    Stance (s_i = 1) with the foot touching the ground in this tick's measurement: lo_i = hi_i = 0,
+    the foot's acceleration vanishes (10) (the row is an equality of that tick); its reaction
+    force, free inside its cone, has a minimum normal force (``f_min``) and a maximum (``f_max``,
+    ramped around lift-off and touchdown by the scheduler).
+    Stance with the foot touching nothing (it slid off a block's rim, or has not landed yet): (10)
+    would hold its acceleration at zero and so keep whatever velocity it has, for as long as the
+    stance lasts (a foot that slides off an edge flies on), and as an equality it can make the QP
+    infeasible against the torque limits. Its row is free instead and a cost of the same weight as
+    the swing's brakes its horizontal and upward velocity, a_i = -``kd_stance`` [v_x, v_y,
+    max(v_z, 0)]: a foot still descending to the ground keeps descending.
     Swing (s_i = 0): the row's bounds are infinite and the softened (14) is a cost,
     (1 - s_i) w ||J_i v_dot + J_dot_i v - a_i||^2 with the commanded acceleration
     a_i = x_ddot_d + K_d (x_dot_d - x_dot) + K_p (x_d - x) - J_sw M_c^-1 P J_sw' F_hat_sw: the same
@@ -37,14 +40,17 @@ class FootContacts(QPTask):
         cmd = p["foot_acc_ref"] + kd * (p["foot_vel_ref"] - t["v_feet"]) + kp * (p["foot_pos_ref"] - t["p_feet"]) - sym.obs_swing
         acc = ca.mtimes(sym.J_feet, sym.v_dot) + t["drift_feet"]
         stance3 = ca.vec(ca.repmat(sym.stance.T, 3, 1))  # per row: the foot's stance flag
-        inf = ca.inf * ca.DM.ones(3 * sym.n_feet)
-        kd_held = ca.vec(ca.repmat(qp.param("kd_stance", sym.n_feet).T, 3, 1))
+        air = qp.param("airborne", sym.n_feet)  # 1: the foot touches nothing in this tick's measurement
+        air3 = ca.vec(ca.repmat(air.T, 3, 1))
+        held3 = stance3 * (1.0 - air3)
         v = t["v_feet"]
-        held = -kd_held * ca.vec(ca.vertcat(v[0:2, :], ca.fmax(v[2, :], 0.0)))  # a descending foot keeps descending
-        lo = ca.if_else(stance3 > 0.5, held, -inf)
-        hi = ca.if_else(stance3 > 0.5, held, inf)
+        brake = -qp.param("kd_stance") * ca.vec(ca.vertcat(v[0:2, :], ca.fmax(v[2, :], 0.0)))
+        inf = ca.inf * ca.DM.ones(3 * sym.n_feet)
+        lo = ca.if_else(held3 > 0.5, ca.DM.zeros(3 * sym.n_feet), -inf)
+        hi = ca.if_else(held3 > 0.5, ca.DM.zeros(3 * sym.n_feet), inf)
         qp.add_inequality(acc, lo, hi)
-        qp.add_cost(acc - ca.vec(cmd), qp.param("w_swing") * (1.0 - stance3))
+        target = ca.if_else(stance3 > 0.5, brake, ca.vec(cmd))
+        qp.add_cost(acc - target, qp.param("w_swing") * (1.0 - held3))
         # normal force bounds in stance on the foot's own force (a swinging foot's row is unbounded)
         st = sym.stance > 0.5
         f_min = ca.if_else(st, p["f_min"], -ca.inf * ca.DM.ones(sym.n_feet))
@@ -55,6 +61,7 @@ class FootContacts(QPTask):
         params["w_swing"][:] = self.w_swing
         params["kp_swing"][:] = self.kp
         params["kd_swing"][:] = self.kd
+        params["kd_stance"][:] = self.kd_stance
 
     def update(self, ctx, params) -> None:
-        np.multiply(self.kd_stance, ~ctx.foot_contact, out=params["kd_stance"])
+        np.logical_not(ctx.foot_contact, out=params["airborne"])
