@@ -178,3 +178,29 @@ def test_bad_names_and_combinations():
         ControllerConfig(ground_friction=0).validate()
     with pytest.raises(ParameterError, match="controller.kp_com"):
         ControllerConfig(kp_com=[1.0, float("nan"), 1.0]).validate()
+
+
+def test_a_stance_foot_that_touches_nothing_is_braked_not_held():
+    """A stance foot in contact keeps (10): zero acceleration. The same foot moving while the
+    measurement says it touches nothing gets no equality; its acceleration opposes its horizontal
+    velocity (the braking cost), and the held feet still satisfy (10)."""
+    ctrl, est, refs = controller_at_start(ControllerConfig(codegen="vm"))
+    robot = ctrl.robot
+    v = np.zeros(robot.nv)
+    fl = np.flatnonzero(robot.leg_of_joint == 0) + 6
+    v[fl] = [0.0, 1.0, -1.0]  # the fl foot moves forward/back in its leg's plane
+    est.v[:] = v
+    est.update()
+    vf = est.terms.v_feet[:, 0].copy()
+    acc = {}
+    for touching in (True, False):
+        est.foot_contact[:] = True
+        est.foot_contact[0] = touching
+        out = ctrl.step(est, refs, ctrl.contact_state([True] * 4))
+        assert out.success
+        v_dot = ctrl._x[ctrl.layout.slice("v_dot")]
+        acc[touching] = (est.terms.J_feet @ v_dot + est.terms.drift_feet.ravel()).reshape(4, 3)
+    assert np.abs(acc[True][0]).max() < 1e-6
+    assert np.abs(acc[False][1:]).max() < 1e-6
+    horizontal = acc[False][0][:2]
+    assert np.linalg.norm(horizontal) > 1.0 and horizontal @ vf[:2] < 0

@@ -37,6 +37,17 @@ def _setup():
     return plt
 
 
+def _finish(fig, out, name: str, title: str) -> list[Path]:
+    """Title, lay out, save (PNG + SVG) and close a figure; its paths."""
+    import matplotlib.pyplot as plt
+
+    fig.suptitle(title)
+    fig.tight_layout()
+    paths = _save(fig, out, name)
+    plt.close(fig)
+    return paths
+
+
 def _save(fig, out: Path, name: str) -> list[Path]:
     """PNG and SVG of ``fig``, each written beside its target and renamed (no torn figure)."""
     from ..atomic import atomic_open
@@ -96,11 +107,7 @@ def plot_factors(df, factors, out, title) -> list[Path]:
                 ax.set_ylabel(label)
             if i == len(PAPER_METRICS) - 1:
                 ax.set_xlabel(_label(f))
-    fig.suptitle(f"{title}: mean and standard deviation per factor level")
-    fig.tight_layout()
-    paths = _save(fig, out, "factors")
-    plt.close(fig)
-    return paths
+    return _finish(fig, out, "factors", f"{title}: mean and standard deviation per factor level")
 
 
 def plot_interaction(df, a, b, out, title) -> list[Path]:
@@ -120,11 +127,8 @@ def plot_interaction(df, a, b, out, title) -> list[Path]:
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"{title}: interaction of {a} and {b} (mean, standard deviation)")
-    fig.tight_layout()
-    paths = _save(fig, out, f"interaction_{a.split('.')[-1]}_x_{b.split('.')[-1]}")
-    plt.close(fig)
-    return paths
+    return _finish(fig, out, f"interaction_{a.split('.')[-1]}_x_{b.split('.')[-1]}",
+                   f"{title}: interaction of {a} and {b} (mean, standard deviation)")
 
 
 def plot_compare(df, factor, out, title) -> list[Path]:
@@ -147,11 +151,8 @@ def plot_compare(df, factor, out, title) -> list[Path]:
             ax.set_yscale("log")
     for ax in axes.ravel()[len(metrics):]:
         ax.axis("off")
-    fig.suptitle(f"{title}: comparison over {factor} (bars: mean, whiskers: standard deviation over runs)")
-    fig.tight_layout()
-    paths = _save(fig, out, f"compare_{factor.replace('.', '_')}")
-    plt.close(fig)
-    return paths
+    return _finish(fig, out, f"compare_{factor.replace('.', '_')}",
+                   f"{title}: comparison over {factor} (bars: mean, whiskers: standard deviation over runs)")
 
 
 def plot_latency(df, factor, directory: Path, out, title) -> list[Path]:
@@ -187,11 +188,8 @@ def plot_latency(df, factor, directory: Path, out, title) -> list[Path]:
         ax.axvline(1000.0, color="k", lw=0.8, ls="--")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{title}: controller latency per tick over every run, by {factor} (dashed: the 1 ms period)")
-    fig.tight_layout()
-    paths = _save(fig, out, f"latency_{factor.replace('.', '_')}")
-    plt.close(fig)
-    return paths
+    return _finish(fig, out, f"latency_{factor.replace('.', '_')}",
+                   f"{title}: controller latency per tick over every run, by {factor} (dashed: the 1 ms period)")
 
 
 def plot_campaign(directory: str | Path) -> tuple[list[Path], list[str]]:
