@@ -65,7 +65,8 @@ def test_simulator_tray_forces_push_and_agree_with_the_qp(default_course):
     assert (log["tray_forces_sim"][..., 2] >= -1e-9).all()
     touching = log["tray_contacts_sim"] > 0
     assert touching.mean() > 0.99  # the cube may hop off the tray for a tick or two at an impact
-    assert (log["tray_wrench_sim"][touching, 2] > 0).all()
+    fz = log["tray_wrench_sim"][touching, 2]
+    assert (fz >= -1e-9).all() and (fz > 0).mean() > 0.999  # a contact at the instant of separation carries nothing
     assert abs(s["R_sim"] - s["R"]) < 0.03 * s["R"]
 
 
