@@ -10,6 +10,7 @@ from wbc.cones import validate_cone
 from wbc.references import DEFAULT_MIN_NORMAL_FORCE
 
 OBJECT_PLANNERS = ("paper", "quintic", "ocp")
+COM_PLANNERS = ("offset", "mpc")
 MAX_SPEED = 1.0
 """The fastest object speed (m/s) a run may ask for: more than the trot of this robot can follow."""
 
@@ -39,6 +40,14 @@ class PlannerConfig:
     min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
     """Minimum normal force (N) of a stance foot, ramped in and out over ``normal_force_ramp_s``."""
     normal_force_ramp_s: float = 0.02
+    com: str = "offset"
+    """The CoM's horizontal reference: ``offset`` = the object's plus the start offset (the paper's
+    "+*"); ``mpc`` = the model-predictive plan of planners/com_mpc.py tracking it."""
+    mpc_rate_hz: float = 50.0
+    mpc_knots: int = 12
+    mpc_horizon_s: float = 0.48
+    mpc_ground_friction: float = 0.3
+    """mpc: the ground friction coefficient of the plan's cone (the controller's default)."""
     ocp_knots: int = 80
     """ocp: grid intervals of the optimal-control problem (planners/ocp.py)."""
     ocp_duration: float = 0.0
@@ -67,6 +76,10 @@ class PlannerConfig:
             v = getattr(self, key)
             if not (math.isfinite(v) and v >= 0):
                 raise ParameterError(f"planner.{key}", v, "a finite number >= 0")
+        if self.com not in COM_PLANNERS:
+            raise UnknownNameError("planner.com", self.com, COM_PLANNERS)
+        if self.com == "mpc":
+            self.mpc_options()
         if self.name == "ocp":
             validate_cone(self.ocp_cone, self.ocp_cone_edges)
             self.ocp_options().validate()
@@ -78,3 +91,10 @@ class PlannerConfig:
 
         return OCPOptions(self.ocp_knots, self.ocp_duration, self.ocp_w_time, self.ocp_w_jerk, self.ocp_w_margin,
                           self.ocp_safety, self.ocp_max_tilt_deg, self.ocp_max_acc, self.speed)
+
+    def mpc_options(self):
+        """The ``mpc_*`` keys as validated :class:`planners.com_mpc.ComMPCOptions`."""
+        from .com_mpc import ComMPCOptions
+
+        return ComMPCOptions(rate_hz=self.mpc_rate_hz, knots=self.mpc_knots, horizon_s=self.mpc_horizon_s,
+                             ground_friction=self.mpc_ground_friction).validate()

@@ -9,6 +9,7 @@ import numpy as np
 from robots.scenes import Scene
 
 from .base import Planner, StandPlanner
+from .com_mpc import ComMPC
 from .config import PlannerConfig
 from .gait import TrotScheduler
 from .gait_limits import fit_gait
@@ -41,8 +42,9 @@ def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.n
     timing = fit_gait(scene.robot, scene.q_start, direction, cfg.speed, cfg.stance_time, cfg.swing_time, cfg.step_height,
                       adapt=cfg.adapt_gait)
     gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
+    mpc = ComMPC(scene.robot.mass, o.mass, cfg.mpc_options()) if cfg.com == "mpc" else None
     planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,
-                             raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S)
+                             raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S, com_mpc=mpc)
     planner.name = cfg.name
     planner.gait_timing = timing
     return planner

@@ -54,6 +54,23 @@ class TrotScheduler:
         """The pair that swings next and its nominal start time."""
         return PAIRS[self.step_index % 2], max(self._phase_start, self.start_s) + self.stance_s
 
+    def forecast(self, t: float, t_end: float) -> list[tuple[int, float, float]]:
+        """The swings in [t, t_end) at the nominal timing from this tick's phase: (foot, lift-off,
+        touchdown) times; a foot of the current swing that is already down is left out, one that is
+        late lands at t."""
+        out: list[tuple[int, float, float]] = []
+        idx = self.step_index
+        if self.swing_pair is not None:
+            land = max(self.swing_start + self.swing_s, t)
+            out += [(i, self.swing_start, land) for i in self.swing_pair if self._touchdown[i] < self.swing_start]
+            idx, lift = idx + 1, land + self.stance_s
+        else:
+            lift = max(max(self._phase_start, self.start_s) + self.stance_s, t)
+        while lift < min(t_end, self.stop_s):
+            out += [(i, lift, lift + self.swing_s) for i in PAIRS[idx % 2]]
+            idx, lift = idx + 1, lift + self.swing_s + self.stance_s
+        return out
+
     def update(self, t: float, foot_contact: np.ndarray) -> ContactState:
         """Advance the schedule to time t given the simulator's foot contacts (scalar arithmetic: a
         tick's schedule costs a few microseconds)."""

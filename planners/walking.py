@@ -9,6 +9,7 @@ from wbc.estimate import StateEstimate
 from wbc.references import ContactState, References
 
 from .base import Planner
+from .com_mpc import ComMPC
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
 from .swing import swing_trajectory
@@ -34,6 +35,12 @@ class WalkingPlanner(Planner):
       to stay on them, so the first steps move the feet under it), plus a Raibert term
       ``raibert_gain`` (v_com - v_ref) T_stance / 2; two cubic splines (lift, lower) of
       ``step_height``.
+    - With a :class:`~planners.com_mpc.ComMPC` (``planner.com = "mpc"``): the CoM's horizontal
+      reference is the model-predictive plan, re-solved at its rate from the measured CoM over the
+      contact sequence the scheduler forecasts, tracking the "+*" reference above; a swing's
+      foothold is the plan's CoM at the mid-stance after touchdown plus the nominal offset (the plan
+      starts from the measured state, so no Raibert term is added); the plan itself predicts the
+      footholds of later swings at the reference CoM.
 
     Everything that depends on time only (object and CoM references) is tabulated at every control
     tick when the plan starts (:meth:`reset`); each swing is tabulated when it starts. A tick then
@@ -43,7 +50,8 @@ class WalkingPlanner(Planner):
     name = "walking"
 
     def __init__(self, trajectory: ObjectTrajectory, scheduler: TrotScheduler, dt: float, step_height: float = 0.05,
-                 com_drop: float = 0.05, raibert_gain: float = 0.5, settle_s: float = 2.0) -> None:
+                 com_drop: float = 0.05, raibert_gain: float = 0.5, settle_s: float = 2.0,
+                 com_mpc: ComMPC | None = None) -> None:
         self.traj = trajectory
         self.gait = scheduler
         self.gait.stop_s = trajectory.duration
@@ -57,6 +65,9 @@ class WalkingPlanner(Planner):
         self._stance_prev = np.ones(4, dtype=bool)
         self.gait_timing = None
         """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
+        self.mpc = com_mpc
+        self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the last MPC solve
+        self._targets = np.zeros((4, 3))  # each foot's foothold of its last swing
 
     @property
     def duration(self) -> float:
@@ -112,12 +123,60 @@ class WalkingPlanner(Planner):
         c_mid = self.com_reference(P, V, A)[0][0]
         com_vel_ref = self.refs.com_vel  # this tick's
         ts = np.arange(int(np.ceil((g.swing_s + g.max_extension_s) / self.dt)) + 2) * self.dt
+        planned = self._planned_com(t_mid)
         for i in pair:
             target = c_mid + self.nominal[i]
-            target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
+            if planned is None:
+                target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
+            else:
+                target[:2] = planned[0] + self.nominal[i, :2]
             target[2] = estimate.feet[i, 2]
+            self._targets[i] = target
             self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
         self._swing_key = (pair, start)
+
+    def _rows(self, ts: np.ndarray) -> np.ndarray:
+        return self.table[np.minimum(np.rint(ts / self.dt).astype(int), len(self.table) - 1)]
+
+    def _solve_mpc(self, estimate: StateEstimate, contact: ContactState) -> None:
+        """Re-plan the CoM over the horizon from the measured CoM (the knots start now)."""
+        o, t = self.mpc.opt, estimate.t
+        N, h = o.knots, o.dt
+        starts = t + np.arange(N) * h
+        now, ends = self._rows(starts), self._rows(starts + h)
+        down = contact.stance & estimate.foot_contact
+        ground = float(estimate.feet[down, 2].mean()) if down.any() else float(estimate.feet[:, 2].min())
+        stance = np.ones((N, 4), dtype=bool)
+        feet = np.repeat(estimate.feet[None, :, :2], N, axis=0)
+        for i, lift, land in self.gait.forecast(t, starts[-1] + h):
+            stance[(starts >= lift) & (starts < land), i] = False
+            landed = starts >= land
+            if not landed.any():
+                continue
+            if lift <= t:  # swinging now: its foothold is tabulated
+                feet[landed, i] = self._targets[i, :2]
+            else:  # a later swing, predicted at the reference CoM of its mid-stance (predicted from
+                # the last plan instead, the default course slips more: results/README.md, planners)
+                com = self._rows(np.array([land + self.gait.stance_s / 2.0]))[0, 0:2]
+                feet[landed, i] = com + self.nominal[i, :2]
+        obj = np.column_stack([now[:, 19:21], now[:, 21] - ground])
+        plan = self.mpc.solve(estimate.com[:2], estimate.com_vel[:2], ends[:, 0:2], ends[:, 3:5], now[:, 6:8],
+                              now[:, 2] - ground, obj, now[:, 25:28], feet, stance)
+        if plan is not None:
+            self._plan = (t, *plan)
+
+    def _planned_com(self, t: float):
+        """The last MPC plan's CoM (position, velocity, acceleration; 2 each) at time t, or None
+        (no MPC, no plan yet, or t past its horizon)."""
+        if self._plan is None:
+            return None
+        t0, C, V, A = self._plan
+        h = self.mpc.opt.dt
+        k = int((t - t0 + 1e-9) // h)
+        if not 0 <= k < len(C):
+            return None
+        s = t - t0 - k * h
+        return C[k] + s * V[k] + 0.5 * s * s * A[k], V[k] + s * A[k], A[k]
 
     def update(self, estimate: StateEstimate) -> tuple[References, ContactState]:
         t = estimate.t
@@ -141,11 +200,19 @@ class WalkingPlanner(Planner):
             r.foot_vel[landed] = 0.0
             r.foot_acc[landed] = 0.0
         self._stance_prev[:] = contact.stance
+        if self.mpc is not None:
+            if self._plan is None or t - self._plan[0] >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
+                self._solve_mpc(estimate, contact)
+            planned = self._planned_com(t)
+            if planned is not None:
+                r.com_pos[:2], r.com_vel[:2], r.com_acc[:2] = planned
         return r, contact
 
     def describe(self) -> dict:
         out = {**super().describe(), "early_touchdowns": self.gait.early_touchdowns, "late_touchdowns": self.gait.late_touchdowns,
                "stance_s": self.gait.stance_s, "swing_s": self.gait.swing_s}
+        if self.mpc is not None:
+            out.update(self.mpc.stats())
         if self.gait_timing is not None:
             out.update(gait_adapted=self.gait_timing.adapted, peak_swing_joint_speed_estimate=self.gait_timing.peak_joint_speed)
         return out

@@ -153,7 +153,7 @@ def test_unknown_campaign_name_lists_the_shipped_ones():
 def test_shipped_campaigns_resolve():
     counts = {name: len(load_campaign(name).runs()) for name in ("paper", "solvers", "cones", "planners", "quick")}
     assert counts["paper"] == 27 * 5
-    assert counts["cones"] == 7 * 2 and counts["solvers"] >= 10 and counts["planners"] == 3 * 27
+    assert counts["cones"] == 7 * 2 and counts["solvers"] >= 10 and counts["planners"] == 4 * 27
     paper = load_campaign("paper").runs()
     assert paper[0].config["controller"]["solver"] == "daqp" and paper[0].config["controller"]["cone_edges"] == 4
     assert paper[0].config["perturb"]["push_max_n"] == 15.0

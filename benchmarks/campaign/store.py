@@ -95,6 +95,9 @@ def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
     for stage, stats in summary.get("stage_us", {}).items():
         for stat, v in stats.items():
             row[f"stage_us.{stage}.{stat}"] = v
+    for key, v in summary.get("planner", {}).items():
+        if key.startswith("mpc_"):  # the MPC CoM planner's calls, failures and solve time per call
+            row[f"planner.{key}"] = v
     row["config_hash"] = spec.run_id
     row["code_digest"] = run_digest(spec)
     row.update(flat_environment())
@@ -108,7 +111,7 @@ def failure_row(spec: RunSpec, status: str, error: str) -> dict[str, Any]:
 
 
 def is_timing_column(name: str) -> bool:
-    return name in TIMING_COLUMNS or name.startswith(("tick_us.", "solve_us.", "stage_us.", "version.", "env."))
+    return name in TIMING_COLUMNS or name.startswith(("tick_us.", "solve_us.", "stage_us.", "planner.mpc_solve_", "version.", "env."))
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:

@@ -2,7 +2,8 @@
 
     waiter hard-case --out results/planners/hard_case --set object.friction=0.2 --set object.mass=1.0 ...
 
-Runs the episode once per planner (``--planners paper,quintic,ocp``) and plots, per planner: the
+Runs the episode once per planner (``--planners paper,quintic,ocp,paper+mpc``: an object planner,
+``+mpc`` for the model-predictive CoM planner) and plots, per planner: the
 tray's tilt from level (deg), and the largest angle between a tray contact force and the tray
 normal (QP forces and the simulator's), against the cone's half-angle atan(mu) and the inner
 pyramid's face angle atan(mu cos(pi / k)). PNG + SVG, and a CSV of the curves' summary.
@@ -36,7 +37,7 @@ def force_angle_deg(forces: np.ndarray) -> np.ndarray:
 def main(argv: list[str] | None = None, prog: str = "waiter hard-case") -> int:
     ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True, help="output path without extension")
-    ap.add_argument("--planners", default="paper,quintic,ocp")
+    ap.add_argument("--planners", default="paper,quintic,ocp,paper+mpc")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     args = ap.parse_args(argv)
     import matplotlib
@@ -48,7 +49,8 @@ def main(argv: list[str] | None = None, prog: str = "waiter hard-case") -> int:
     fig, axes = plt.subplots(2, len(names), figsize=(5.0 * len(names), 6.0), sharex=True, squeeze=False)
     lines = ["planner,status,success,slip_mm,R,max_tilt_deg,max_qp_force_angle_deg,max_sim_force_angle_deg,cone_deg"]
     for j, name in enumerate(names):
-        cfg = load_config(None, [*args.set, f"planner.name={name}"])
+        obj_planner, _, com = name.partition("+")
+        cfg = load_config(None, [*args.set, f"planner.name={obj_planner}", f"planner.com={'mpc' if com else 'offset'}"])
         s = run_episode(cfg, keep_log=True)
         L = s.log
         mu, k = cfg.object.friction, cfg.controller.cone_edges
