@@ -96,6 +96,20 @@ def test_the_fallback_gets_the_fused_calls_qp_when_daqp_fails():
     assert s["success"] and s["slip_max_m"] < 1e-3
 
 
+@pytest.mark.slow
+def test_a_staged_tick_applies_the_fallbacks_solution():
+    """The staged tick with a main solver that fails on these QPs (CasADi's HiGHS plugin): Clarabel's
+    solution of each tick's QP is the one applied, so the robot stands and holds the object. (The staged tick once overwrote a fallback's solution with the failed solve's
+    missing x: NaN torques from the first fallback on, and the object was lost within 0.1 s.)"""
+    s = stand(["controller.solver=casadi:highs"], duration=0.3)
+    assert s["controller"]["tick"] == "staged"
+    n = len(s.log["t"])
+    assert s["fallback_solves"] > 0.9 * n
+    assert s["qp_failures"] <= 0.01 * n  # a Clarabel solve past its 0.1 s cap on a loaded machine holds a tick
+    assert np.all(np.isfinite(s.log["tau"]))
+    assert s["success"] and s["slip_max_m"] < 1e-3
+
+
 def test_a_qp_nothing_can_solve_holds_the_torques_and_counts():
     """Infeasible bounds (a stance foot's maximum normal force below its minimum): the fused DAQP
     fails, the fallback fails on the same data, the last torques are held and both counts go up."""

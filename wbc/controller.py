@@ -242,13 +242,15 @@ class WholeBodyController:
             self.compiled()
             sol = self.solver.solve(self.qp, self._x if self._have_x else None)
             out.raw_solve_time_s = sol.solve_time_s
-            ok, status = (True, sol.status) if self._accepted(sol) else self._fallback(sol)
-            if ok:
+            if self._accepted(sol):
+                ok, status = True, sol.status
                 self._x[:] = sol.x
                 self._have_x = True
                 self._apply_solution()
-            else:
-                self._advance_observer()
+            else:  # a fallback that succeeds has applied its own solution
+                ok, status = self._fallback(sol)
+                if not ok:
+                    self._advance_observer()
         if not ok:
             self.failures += 1
         out.success, out.status = ok, status
