@@ -105,7 +105,7 @@ def test_a_staged_tick_applies_the_fallbacks_solution():
     assert s["controller"]["tick"] == "staged"
     n = len(s.log["t"])
     assert s["fallback_solves"] > 0.9 * n
-    assert s["qp_failures"] <= 0.01 * n  # a Clarabel solve past its 0.1 s cap on a loaded machine holds a tick
+    assert s["qp_failures"] == 0
     assert np.all(np.isfinite(s.log["tau"]))
     assert s["success"] and s["slip_max_m"] < 1e-3
 

@@ -33,7 +33,10 @@ def mujoco_terms(robot: Robot, q, v):
     smap.to_mujoco(q, v, d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
     M = np.zeros((m.nv, m.nv))
-    mujoco.mj_fullM(m, d, M)
+    try:
+        mujoco.mj_fullM(m, d, M)  # MuJoCo 4
+    except TypeError:
+        mujoco.mj_fullM(m, M, d.qM)  # MuJoCo 3
     return m, d, smap, M, d.qfrc_bias.copy()
 
 

@@ -138,7 +138,7 @@ ITERATIVE = ("clarabel", "piqp", "proxqp")  # OSQP polishes its answer: exact at
 def test_every_backend_accepts_every_settings_profile(mode_qps, profile):
     """Each profile's options are valid for every backend (a rejected option name would fail the
     solve): every backend returns a solution of a four-legged stance QP under every profile. OSQP's
-    ADMM may need more than the 0.1 s time cap for 1e-9 (an iteration limit, not a rejected option)."""
+    ADMM may need more than its caps for 1e-9 (an iteration limit, not a rejected option)."""
     _, qp = mode_qps["four_legs"]
     for name in usable_solvers():
         sol = make_solver(name, settings=profile).solve(qp)

@@ -62,8 +62,8 @@ class ControllerConfig:
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve the same QP
     with each of ``fallback_solvers`` in turn, then hold."""
     fallback_solvers: list = field(default_factory=lambda: ["clarabel"])
-    """Solver names tried in order when the main solve fails. Clarabel (interior point, 0.1 s time
-    limit) proves infeasibility in a few milliseconds; ProxQP is not a default because on an
+    """Solver names tried in order when the main solve fails. Clarabel (interior point) proves
+    infeasibility in a few milliseconds; ProxQP is not a default because on an
     infeasible QP its inner loop can run for tens of seconds whatever its ``max_iter``."""
     residual_tol: float = 1e-6
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""

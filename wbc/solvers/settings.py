@@ -16,9 +16,11 @@ low_accuracy  1e-4 for all three
 backend       each backend's own default tolerances (only the safety caps below are set)
 ============  ==============================================================================
 
-Every profile caps the work of one solve (``max_iter`` iterations, ``time_limit_s`` seconds: 100
-control periods at 1 kHz) so that an infeasible QP fails in bounded time instead of stalling the
-loop; these caps are safety limits, not accuracy settings.
+Every profile caps the work of one solve (``max_iter`` iterations, ``time_limit_s`` seconds) so
+that an infeasible QP fails in bounded time instead of stalling the loop; these caps are safety
+limits, not accuracy settings. The time cap is 1 s, far above any solve of these QPs: a cap near
+the solve times (it was 0.1 s) binds when the process is descheduled on a machine loaded past its
+cores (solves of 5-10 ms took 105-125 ms there), and a run's outcome then depends on the load.
 
 Active-set solvers without an accuracy target (quadprog, qpOASES) solve each QP to working
 precision whatever the profile; DAQP takes the primal target (its dual tolerance is a pivoting
@@ -39,7 +41,7 @@ class Profile:
     dual: float | None
     gap: float | None
     max_iter: int = 20000
-    time_limit_s: float = 0.1
+    time_limit_s: float = 1.0
 
     def describe(self) -> dict:
         return asdict(self)
