@@ -54,11 +54,13 @@ class RawSolveTime:
                 self.times.append(sol.solve_time_s * 1e6)
 
 
-def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms: str = "symbolic", tick: str = "auto") -> dict:
-    """Closed-loop stage timings (us) and the solver's own solve times of one configuration on one scene."""
+def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms: str = "symbolic", tick: str = "auto",
+            overrides: tuple[str, ...] = ()) -> dict:
+    """Closed-loop stage timings (us) and the solver's own solve times of one configuration on one
+    scene; ``overrides`` are further ``section.key=value`` settings (``planner.com=mpc``, ...)."""
     cfg = load_config(None, [f"scenario.name={scene}", f"scenario.duration={seconds}", f"controller.solver={solver}",
                              f"controller.codegen={codegen}", f"controller.terms={terms}", f"controller.tick={tick}",
-                             "controller.on_failure=hold"])
+                             "controller.on_failure=hold", *overrides])
     raw = RawSolveTime()
     s = run_episode(cfg, keep_log=True, hooks=[raw])
     res = {st: np.asarray(s.log[f"{st}_us"]) for st in STAGES}
@@ -86,14 +88,16 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
     ap.add_argument("--tick", default="auto", help="comma-separated ticks: auto, fused, staged")
     ap.add_argument("--repeat", type=int, default=1, help="interleaved repetitions of every row, pooled")
     ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="another config key for every row (repeatable), e.g. planner.com=mpc")
     ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
     args = ap.parse_args(argv)
     solvers = list(usable_solvers()) if args.solvers == "all" else [s for s in args.solvers.split(",") if s]
     if args.fresh_cache:
         os.environ["LEGGED_WAITER_CACHE"] = tempfile.mkdtemp(prefix="waiter-cache-")
-    header = ("| scene | solver | robot terms | codegen | tick | estimate | plan | control | solve | tick | raw solve"
+    header = ("| scene | solver | robot terms | codegen | tick | estimate | plan | plan mean | control | solve | tick | raw solve"
               " | tick / raw (median) | tick median per repeat | realtime x | compile s |")
-    lines = [header, "|" + "---|" * 15]
+    lines = [header, "|" + "---|" * 16]
     print("stage times in microseconds: median / p99 / max", file=sys.stderr)
     combos = [(scene, solver, terms, codegen, tick) for scene in args.scenes.split(",") for solver in solvers
               for terms in args.terms.split(",") for codegen in args.codegen.split(",") for tick in args.tick.split(",")
@@ -102,7 +106,7 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
     for rep in range(args.repeat):  # interleaved, so a drift of the machine's speed hits every row alike
         for c in combos:
             scene, solver, terms, codegen, tick = c
-            runs[c].append(measure(solver, scene, args.seconds, codegen=codegen, terms=terms, tick=tick))
+            runs[c].append(measure(solver, scene, args.seconds, codegen=codegen, terms=terms, tick=tick, overrides=tuple(args.set)))
             print(f"repeat {rep + 1}/{args.repeat}: {' '.join(c)} done", file=sys.stderr, flush=True)
     for c, rs in runs.items():
         r = {k: np.concatenate([x[k] for x in rs]) for k in (*STAGES, "raw")}
@@ -110,7 +114,9 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
         per_rep = [np.median(x["tick"]) for x in rs]
         rtf = np.median([x["realtime_factor"] for x in rs])
         label = (*c[:4], rs[0]["tick_mode"])
-        row = (f"| {' | '.join(label)} | " + " | ".join(_fmt(r[s]) for s in STAGES)
+        cells = [_fmt(r[s]) for s in STAGES]
+        cells.insert(STAGES.index("plan") + 1, f"{np.mean(r['plan']):.0f}")  # amortised: a planner that re-plans every n ticks
+        row = (f"| {' | '.join(label)} | " + " | ".join(cells)
                + f" | {_fmt(r['raw'])} | {ratio:.2f} | {min(per_rep):.0f}-{max(per_rep):.0f} | {rtf:.2f}"
                f" | {rs[0]['compile_s']:.1f} |")
         bad = {x["status"] for x in rs} - {"success", "timeout"}  # a short walk ends before the goal
