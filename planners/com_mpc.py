@@ -44,6 +44,15 @@ from robots.errors import ParameterError
 GRAVITY = 9.81
 
 
+def two_mass_zmp(M: float, m_o: float, c, a, h, obj_xy, obj_h, obj_acc_xy, obj_acc_z):
+    """The horizontal ZMP of the robot's CoM ``c`` (height ``h`` above the ground, horizontal
+    acceleration ``a``) and the object at ``obj_xy`` (height ``obj_h``, acceleration ``obj_acc_xy``,
+    ``obj_acc_z``); plain arithmetic, so it takes CasADi expressions (the QP) and NumPy arrays
+    (the check of a plan) alike."""
+    gz_o = GRAVITY + obj_acc_z
+    return (M * GRAVITY * c - M * h * a + m_o * gz_o * obj_xy - m_o * obj_h * obj_acc_xy) / (M * GRAVITY + m_o * gz_o)
+
+
 @dataclass
 class ComMPCOptions:
     rate_hz: float = 50.0
@@ -97,7 +106,7 @@ class ComMPC:
         c0, v0 = ca.SX.sym("c0", 2), ca.SX.sym("v0", 2)
         c_ref, v_ref, a_ref = ca.SX.sym("c_ref", N, 2), ca.SX.sym("v_ref", N, 2), ca.SX.sym("a_ref", N, 2)
         h = ca.SX.sym("h", N)
-        obj = ca.SX.sym("obj", N, 4)     # x, y, height above ground, unused
+        obj = ca.SX.sym("obj", N, 3)     # x, y, height above ground
         obj_acc = ca.SX.sym("obj_acc", N, 3)
         feet = ca.SX.sym("feet", N, 8)   # x0 y0 x1 y1 ... per knot
         lam_nom = ca.SX.sym("lam_nom", N, 4)
@@ -110,13 +119,12 @@ class ComMPC:
         cons = []
         for k in range(N):
             ak = a[k, :]
-            gz_o = g + obj_acc[k, 2]
-            den = M * g + m_o * gz_o
-            zmp = (M * g * c - M * h[k] * ak + m_o * gz_o * obj[k, 0:2] - m_o * obj[k, 2] * obj_acc[k, 0:2]) / den
+            zmp = two_mass_zmp(M, m_o, c, ak, h[k], obj[k, 0:2], obj[k, 2], obj_acc[k, 0:2], obj_acc[k, 2])
             support = ca.horzcat(ca.dot(lam[k, :], feet[k, 0::2]), ca.dot(lam[k, :], feet[k, 1::2]))
             cons.append(ca.sum2(lam[k, :]))
             F = M * ak + m_o * obj_acc[k, 0:2]
-            cons += [n[0] * F[0] + n[1] * F[1] - mu * den for n in normals]
+            Fz = M * g + m_o * (g + obj_acc[k, 2])
+            cons += [n[0] * F[0] + n[1] * F[1] - mu * Fz for n in normals]
             cost += o.w_acc * ca.sumsqr(ak - a_ref[k, :]) + o.w_zmp * ca.sumsqr(zmp - support)
             cost += o.w_centre * ca.sumsqr(lam[k, :] - lam_nom[k, :])
             c = c + dt * v + 0.5 * dt**2 * ak
@@ -155,9 +163,7 @@ class ComMPC:
         stance = np.asarray(stance, bool)
         n_st = stance.sum(axis=1, keepdims=True)
         lam_nom = np.where(n_st > 0, stance / np.maximum(n_st, 1), 0.25)
-        obj4 = np.zeros((N, 4))
-        obj4[:, :3] = obj
-        p = np.concatenate([c0, v0, c_ref.ravel("F"), v_ref.ravel("F"), a_ref.ravel("F"), h, obj4.ravel("F"),
+        p = np.concatenate([c0, v0, c_ref.ravel("F"), v_ref.ravel("F"), a_ref.ravel("F"), h, obj.ravel("F"),
                             obj_acc.ravel("F"), feet.reshape(N, 8).ravel("F"), lam_nom.ravel("F")])
         ubx = self._ubx.copy()
         ubx[self._n_a:self._n_a + self._n_l] = np.where(n_st > 0, stance, 1.0).ravel("F")  # no foot down: free
@@ -173,9 +179,7 @@ class ComMPC:
         C = c0 + self._time[:, None] * v0 + self._pos_map @ A
         lam = x[self._n_a:].reshape(N, 4, order="F")
         support = np.einsum("ki,kij->kj", lam, feet)
-        den = self.M * GRAVITY + self.m_o * (GRAVITY + obj_acc[:, 2:3])
-        zmp = (self.M * GRAVITY * C - self.M * h[:, None] * A + self.m_o * (GRAVITY + obj_acc[:, 2:3]) * obj[:, :2]
-               - self.m_o * obj[:, 2:3] * obj_acc[:, :2]) / den
+        zmp = two_mass_zmp(self.M, self.m_o, C, A, h[:, None], obj[:, :2], obj[:, 2:3], obj_acc[:, :2], obj_acc[:, 2:3])
         self.zmp_gap_max = max(self.zmp_gap_max, float(np.linalg.norm(zmp - support, axis=1).max()))
         return C, V, A
 
