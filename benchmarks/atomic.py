@@ -6,6 +6,7 @@ A kill while writing leaves the previous file or the new one, never a torn one (
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -17,7 +18,7 @@ def atomic_open(path: str | Path, mode: str = "w", **kwargs) -> Iterator[IO]:
     """``open(path, mode)`` on a temporary file beside ``path`` that replaces ``path`` on success
     (the temporary file keeps ``path``'s suffix, for writers that read the format from it)."""
     path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.{threading.get_ident()}.tmp{path.suffix}")  # one per writer thread
     try:
         with open(tmp, mode, **kwargs) as fh:
             yield fh
