@@ -15,10 +15,14 @@ from typing import IO
 
 @contextmanager
 def atomic_open(path: str | Path, mode: str = "w", **kwargs) -> Iterator[IO]:
-    """``open(path, mode)`` on a temporary file beside ``path`` that replaces ``path`` on success
-    (the temporary file keeps ``path``'s suffix, for writers that read the format from it)."""
+    """``open(path, mode)`` on a temporary file beside ``path`` that replaces ``path`` on success.
+
+    The temporary file is hidden and ends in ``.tmp``, so a reader listing ``*.json`` (or any other
+    suffix) never sees a half-written file; it is named per process and thread, so two writers of
+    the same target never share one. Writers get a file object, so pass the format explicitly
+    where it is read from a name (``savefig(fh, format=...)``)."""
     path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.{threading.get_ident()}.tmp{path.suffix}")  # one per writer thread
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
     try:
         with open(tmp, mode, **kwargs) as fh:
             yield fh
