@@ -11,6 +11,7 @@ from wbc.references import DEFAULT_MIN_NORMAL_FORCE
 
 OBJECT_PLANNERS = ("paper", "quintic", "ocp")
 COM_PLANNERS = ("offset", "mpc")
+FOOTHOLD_HEIGHTS = ("lift_off", "lowest_stance")
 MAX_SPEED = 1.0
 """The fastest object speed (m/s) a run may ask for: more than the trot of this robot can follow."""
 
@@ -37,6 +38,10 @@ class PlannerConfig:
     com_drop: float = 0.05
     """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
     raibert_gain: float = 0.5
+    foothold_height: str = "lift_off"
+    """The height a swing aims at: ``lift_off`` = the foot's own at lift-off; ``lowest_stance`` =
+    the lower of that and the lowest foot that stays down and touches (a foot that steps off a
+    block aims at the ground; planners/walking.py, results/README.md, footholds)."""
     min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
     """Minimum normal force (N) of a stance foot, ramped in and out over ``normal_force_ramp_s``."""
     normal_force_ramp_s: float = 0.02
@@ -76,6 +81,8 @@ class PlannerConfig:
             v = getattr(self, key)
             if not (math.isfinite(v) and v >= 0):
                 raise ParameterError(f"planner.{key}", v, "a finite number >= 0")
+        if self.foothold_height not in FOOTHOLD_HEIGHTS:
+            raise UnknownNameError("planner.foothold_height", self.foothold_height, FOOTHOLD_HEIGHTS)
         if self.com not in COM_PLANNERS:
             raise UnknownNameError("planner.com", self.com, COM_PLANNERS)
         if self.com == "mpc":

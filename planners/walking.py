@@ -34,7 +34,12 @@ class WalkingPlanner(Planner):
       in diagonal support the CoM must be near both diagonals, the support segments, for the ZMP
       to stay on them, so the first steps move the feet under it), plus a Raibert term
       ``raibert_gain`` (v_com - v_ref) T_stance / 2; two cubic splines (lift, lower) of
-      ``step_height``.
+      ``step_height``. The foothold's height is the lift-off height, or with ``foothold_height =
+      "lowest_stance"`` the lower of that and the height of the lowest foot that stays down and
+      touches: the controller does not know the blocks, so a foot that steps off one then aims for
+      the ground the others stand on (aimed at its lift-off height it can stop on the block's rim,
+      a stance foot in the air, and the robot tips over that corner); a foot that steps onto one
+      touches down early either way.
     - With a :class:`~planners.com_mpc.ComMPC` (``planner.com = "mpc"``): the CoM's horizontal
       reference is the model-predictive plan, re-solved at its rate from the measured CoM over the
       contact sequence the scheduler forecasts, tracking the "+*" reference above; a swing's
@@ -51,13 +56,14 @@ class WalkingPlanner(Planner):
 
     def __init__(self, trajectory: ObjectTrajectory, scheduler: TrotScheduler, dt: float, step_height: float = 0.05,
                  com_drop: float = 0.05, raibert_gain: float = 0.5, settle_s: float = 2.0,
-                 com_mpc: ComMPC | None = None) -> None:
+                 com_mpc: ComMPC | None = None, foothold_height: str = "lift_off") -> None:
         self.traj = trajectory
         self.gait = scheduler
         self.gait.stop_s = trajectory.duration
         self.dt = dt
         self.step_height, self.com_drop, self.raibert_gain = step_height, com_drop, raibert_gain
         self.settle_s = settle_s
+        self.aim_lowest = foothold_height == "lowest_stance"
         self.planning_time_s = trajectory.planning_time_s
         self.refs = References()
         self._swing_key: tuple | None = None
@@ -124,13 +130,15 @@ class WalkingPlanner(Planner):
         com_vel_ref = self.refs.com_vel  # this tick's
         ts = np.arange(int(np.ceil((g.swing_s + g.max_extension_s) / self.dt)) + 2) * self.dt
         planned = self._planned_com(t_mid)
+        staying = [j for j in range(4) if j not in pair and estimate.foot_contact[j]] if self.aim_lowest else []
+        lowest = estimate.feet[staying, 2].min() if staying else np.inf  # of the feet that stay down
         for i in pair:
             target = c_mid + self.nominal[i]
             if planned is None:
                 target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
             else:
                 target[:2] = planned[0] + self.nominal[i, :2]
-            target[2] = estimate.feet[i, 2]
+            target[2] = min(estimate.feet[i, 2], lowest)
             self._targets[i] = target
             self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
         self._swing_key = (pair, start)

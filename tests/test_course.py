@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from benchmarks.campaign.grid import CONFIG_DIR
 from benchmarks.config import load_config
 from benchmarks.episode import run_episode
 from robots import paper_course
@@ -116,3 +117,30 @@ def test_literal_paper_object_task_loses_the_object():
     s = run_episode(load_config(None, ["controller.object_task=paper_literal"]))
     assert not s["success"] and s["status"] in ("slip", "drop")
     assert s["slip_max_m"] > 0.005
+
+
+@pytest.mark.slow
+def test_a_foot_stepping_off_a_block_lands_on_the_ground():
+    """Seed 0's perturbed start with the quintic planner and the 6 cm cube: the back-right foot
+    steps off plate_1's far edge at about 3.3 s. Aimed at its lift-off height (the plate's top,
+    ``planner.foothold_height = lift_off``) it stops on the rim, in the air, and the robot tips over
+    that corner within 0.3 s (a fall at 3.5 s); aimed at the ground the other feet stand on
+    (``lowest_stance``), it lands there."""
+    cfg = load_config(CONFIG_DIR / "perturbations.toml", ["planner.name=quintic", "object.side=0.06", "object.mass=0.2",
+                                                          "object.friction=0.4", "scenario.seed=0", "scenario.duration=4.5",
+                                                          "planner.foothold_height=lowest_stance"])
+    s = run_episode(cfg, keep_log=True)
+    assert s["status"] == "timeout" and not s["fell"], s["status"]
+    log = s.log
+    blocks = {b.name: b for b in paper_course().blocks}
+    plate, disc = blocks["plate_1"], blocks["disc_1"]
+    far_edge = plate.center[1] - plate.size[1] / 2
+    disc_edge = disc.center[1] + disc.size[0]
+    t, br = log["t"], log["feet_pos"][:, 3]
+    # br standing on the floor between the plate and the disc
+    between = (t > 3.2) & (br[:, 1] < far_edge - 0.03) & (br[:, 1] > disc_edge + 0.03) & log["stance"][:, 3]
+    assert between.sum() > 100
+    assert log["foot_contact"][between, 3].mean() > 0.9
+    floor = np.median(log["feet_pos"][(t > 3.2) & log["foot_contact"][:, 1], 1, 2])  # fr walks on the floor here
+    assert abs(np.median(br[between, 2]) - floor) < 0.005
+    assert s["base_max_tilt_deg"] < 15.0

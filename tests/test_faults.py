@@ -139,6 +139,7 @@ def test_campaign_workers_end_with_their_parent(tmp_path):
     ("perturb.joint_pos_noise=-1.0", ["perturb.joint_pos_noise", ">= 0"]),
     ("controller.observer_gain=0.0", ["controller.observer_gain", "> 0"]),
     ("planner.min_normal_force=nan", ["planner.min_normal_force", "finite"]),
+    ('planner.foothold_height="ground"', ["planner.foothold_height", "lift_off", "lowest_stance"]),
 ])
 def test_values_that_cannot_be_right_name_key_value_and_what_is_allowed(override, words):
     with pytest.raises((ConfigError, ParameterError, WaiterError)) as info:
