@@ -126,10 +126,11 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
     ``planner.foothold_height = lift_off``) it stops on the rim, in the air, and the robot tips over
     that corner within 0.3 s (a fall at 3.5 s); aimed at the ground the other feet stand on
     (``lowest_stance``), it lands there."""
-    cfg = load_config(CONFIG_DIR / "perturbations.toml", ["planner.name=quintic", "object.side=0.06", "object.mass=0.2",
-                                                          "object.friction=0.4", "scenario.seed=0", "scenario.duration=4.5",
-                                                          "planner.foothold_height=lowest_stance"])
-    s = run_episode(cfg, keep_log=True)
+    sets = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0",
+            "scenario.duration=4.5"]
+    on_rim = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lift_off"]))
+    assert on_rim["status"] == "fall" and 3.3 < on_rim["failure_time_s"] < 4.0, on_rim["status"]  # the case is the rim
+    s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lowest_stance"]), keep_log=True)
     assert s["status"] == "timeout" and not s["fell"], s["status"]
     log = s.log
     blocks = {b.name: b for b in paper_course().blocks}
