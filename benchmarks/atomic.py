@@ -6,7 +6,6 @@ A kill while writing leaves the previous file or the new one, never a torn one (
 from __future__ import annotations
 
 import os
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -18,11 +17,11 @@ def atomic_open(path: str | Path, mode: str = "w", **kwargs) -> Iterator[IO]:
     """``open(path, mode)`` on a temporary file beside ``path`` that replaces ``path`` on success.
 
     The temporary file is hidden and ends in ``.tmp``, so a reader listing ``*.json`` (or any other
-    suffix) never sees a half-written file; it is named per process and thread, so two writers of
-    the same target never share one. Writers get a file object, so pass the format explicitly
-    where it is read from a name (``savefig(fh, format=...)``)."""
+    suffix) never sees a half-written file; it is named per process (each campaign run is stored by
+    its own process). Writers get a file object, so pass the format explicitly where it is read
+    from a name (``savefig(fh, format=...)``)."""
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         with open(tmp, mode, **kwargs) as fh:
             yield fh
