@@ -12,6 +12,7 @@ from wbc.references import DEFAULT_MIN_NORMAL_FORCE
 OBJECT_PLANNERS = ("paper", "quintic", "ocp")
 COM_PLANNERS = ("offset", "mpc")
 FOOTHOLD_HEIGHTS = ("lift_off", "lowest_stance")
+FOOTHOLD_RULES = ("blind", "terrain")
 MAX_SPEED = 1.0
 """The fastest object speed (m/s) a run may ask for: more than the trot of this robot can follow."""
 
@@ -42,6 +43,16 @@ class PlannerConfig:
     """The height a swing aims at: ``lift_off`` = the foot's own at lift-off; ``lowest_stance`` =
     the lower of that and the lowest foot that stays down and touches (a foot that steps off a
     block aims at the ground; planners/walking.py, results/README.md, footholds)."""
+    footholds: str = "blind"
+    """``blind``: the planner does not know the blocks (the foothold's height as ``foothold_height``
+    says); ``terrain``: it reads the course's height map (planners/terrain.py): a foothold moves to
+    the nearest point at least ``foothold_margin`` from every block edge, within ``foothold_reach``,
+    aims at the ground's height there, and the swing's apex clears the highest ground it passes."""
+    foothold_margin: float = 0.045
+    """terrain: least distance (m) of a foothold from a block edge (the foot sphere's 0.028 m radius
+    plus the swing's tracking error)."""
+    foothold_reach: float = 0.08
+    """terrain: how far (m) a foothold may move from the nominal one."""
     min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
     """Minimum normal force (N) of a stance foot, ramped in and out over ``normal_force_ramp_s``."""
     normal_force_ramp_s: float = 0.02
@@ -83,6 +94,13 @@ class PlannerConfig:
                 raise ParameterError(f"planner.{key}", v, "a finite number >= 0")
         if self.foothold_height not in FOOTHOLD_HEIGHTS:
             raise UnknownNameError("planner.foothold_height", self.foothold_height, FOOTHOLD_HEIGHTS)
+        if self.footholds not in FOOTHOLD_RULES:
+            raise UnknownNameError("planner.footholds", self.footholds, FOOTHOLD_RULES)
+        if self.footholds == "terrain" and self.foothold_height != "lift_off":
+            raise ParameterError("planner.foothold_height", self.foothold_height,
+                                 "its default (lift_off) with planner.footholds = terrain, which aims at the map's height")
+        for key in ("foothold_margin", "foothold_reach"):
+            require_positive(f"planner.{key}", getattr(self, key))
         if self.com not in COM_PLANNERS:
             raise UnknownNameError("planner.com", self.com, COM_PLANNERS)
         if self.com == "mpc":

@@ -13,6 +13,7 @@ from .com_mpc import ComMPC
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
 from .swing import swing_trajectory
+from .terrain import TerrainFootholds
 
 TABLE_COLUMNS = 38
 """The leading entries of :attr:`References.vector` that depend on time only: CoM (position,
@@ -56,7 +57,8 @@ class WalkingPlanner(Planner):
 
     def __init__(self, trajectory: ObjectTrajectory, scheduler: TrotScheduler, dt: float, step_height: float = 0.05,
                  com_drop: float = 0.05, raibert_gain: float = 0.5, settle_s: float = 2.0,
-                 com_mpc: ComMPC | None = None, foothold_height: str = "lift_off") -> None:
+                 com_mpc: ComMPC | None = None, foothold_height: str = "lift_off",
+                 terrain: TerrainFootholds | None = None) -> None:
         self.traj = trajectory
         self.gait = scheduler
         self.gait.stop_s = trajectory.duration
@@ -64,6 +66,7 @@ class WalkingPlanner(Planner):
         self.step_height, self.com_drop, self.raibert_gain = step_height, com_drop, raibert_gain
         self.settle_s = settle_s
         self.aim_lowest = foothold_height == "lowest_stance"
+        self.terrain = terrain
         self.planning_time_s = trajectory.planning_time_s
         self.refs = References()
         self._swing_key: tuple | None = None
@@ -85,6 +88,8 @@ class WalkingPlanner(Planner):
         self.com_z0 = float(estimate.com[2])
         self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
+        if self.terrain is not None:  # the foot frame's height above the ground it stands on
+            self.foot_z0 = float(np.median(estimate.feet[:, 2] - self.terrain.map.height(estimate.feet[:, :2])))
         r = self.refs
         r.base_quat[:] = estimate.base_quat_wxyz()
         r.obj_quat[:] = estimate.obj_quat_wxyz()
@@ -138,9 +143,16 @@ class WalkingPlanner(Planner):
                 target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
             else:
                 target[:2] = planned[0] + self.nominal[i, :2]
-            target[2] = min(estimate.feet[i, 2], lowest)
+            height = self.step_height
+            if self.terrain is None:
+                target[2] = min(estimate.feet[i, 2], lowest)
+            else:
+                target[:2], ground = self.terrain.choose(target[:2])
+                target[2] = ground + self.foot_z0
+                top = self.terrain.highest_between(estimate.feet[i, :2], target[:2]) + self.foot_z0
+                height += max(0.0, top - max(estimate.feet[i, 2], target[2]))
             self._targets[i] = target
-            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
+            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, height, g.swing_s, ts)
         self._swing_key = (pair, start)
 
     def _rows(self, ts: np.ndarray) -> np.ndarray:
@@ -221,6 +233,8 @@ class WalkingPlanner(Planner):
                "stance_s": self.gait.stance_s, "swing_s": self.gait.swing_s}
         if self.mpc is not None:
             out.update(self.mpc.stats())
+        if self.terrain is not None:
+            out.update(footholds_moved=self.terrain.moved, footholds_unsafe=self.terrain.unsafe)
         if self.gait_timing is not None:
             out.update(gait_adapted=self.gait_timing.adapted, peak_swing_joint_speed_estimate=self.gait_timing.peak_joint_speed)
         return out
