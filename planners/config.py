@@ -47,7 +47,7 @@ class PlannerConfig:
     """``blind``: the planner does not know the blocks (the foothold's height as ``foothold_height``
     says); ``terrain``: it reads the course's height map (planners/terrain.py): a foothold moves to
     the nearest point at least ``foothold_margin`` from every block edge, within ``foothold_reach``,
-    aims at the ground's height there, and the swing's apex clears the highest ground it passes."""
+    and aims at the ground's height there."""
     foothold_margin: float = 0.045
     """terrain: least distance (m) of a foothold from a block edge (the foot sphere's 0.028 m radius
     plus the swing's tracking error)."""

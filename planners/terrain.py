@@ -5,8 +5,8 @@ site); here the map is the course's block list, exact: the height at a point is 
 under it, 0 elsewhere, and the distance to the nearest edge is analytic (box: to its rectangle,
 disc: to its circle). A swing's nominal foothold (planners/walking.py) moves to the nearest point of
 a grid around it whose distance to every edge is at least ``margin`` (the foot sphere's radius plus
-the swing's tracking error), and aims at that point's height; the apex clears the highest ground
-between lift-off and foothold. Without a safe point in reach the nominal foothold is kept.
+the swing's tracking error), and aims at that point's height. Without a safe point in reach the
+nominal foothold is kept.
 """
 
 from __future__ import annotations
@@ -81,13 +81,3 @@ class TerrainFootholds:
         self.moved += 1
         xy = cand[ok[0]]
         return xy, float(self.map.height(xy)[0])
-
-    def highest_between(self, a_xy: np.ndarray, b_xy: np.ndarray, samples: int = 24) -> float:
-        """The highest ground (m) on the segment from ``a_xy`` to ``b_xy`` widened by ``margin``
-        to either side (what the swinging foot passes over)."""
-        s = np.linspace(0.0, 1.0, samples)[:, None]
-        line = a_xy + s * (b_xy - a_xy)
-        d = b_xy - a_xy
-        n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-9) * self.margin
-        pts = np.vstack([line, line + n, line - n])
-        return float(self.map.height(pts).max())

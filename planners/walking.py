@@ -143,16 +143,13 @@ class WalkingPlanner(Planner):
                 target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
             else:
                 target[:2] = planned[0] + self.nominal[i, :2]
-            height = self.step_height
             if self.terrain is None:
                 target[2] = min(estimate.feet[i, 2], lowest)
             else:
                 target[:2], ground = self.terrain.choose(target[:2])
                 target[2] = ground + self.foot_z0
-                top = self.terrain.highest_between(estimate.feet[i, :2], target[:2]) + self.foot_z0
-                height += max(0.0, top - max(estimate.feet[i, 2], target[2]))
             self._targets[i] = target
-            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, height, g.swing_s, ts)
+            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
         self._swing_key = (pair, start)
 
     def _rows(self, ts: np.ndarray) -> np.ndarray:

@@ -145,3 +145,27 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
     floor = np.median(log["feet_pos"][(t > 3.2) & log["foot_contact"][:, 1], 1, 2])  # fr walks on the floor here
     assert abs(np.median(br[between, 2]) - floor) < 0.005
     assert s["base_max_tilt_deg"] < 15.0
+
+
+@pytest.mark.slow
+def test_terrain_footholds_keep_every_touchdown_off_the_block_edges():
+    """The rim case above with ``planner.footholds = terrain``: every foot that lands stands with
+    its sphere (0.028 m) clear of every block edge, in contact through its stance, and the robot
+    walks on over plate_1 and disc_1 upright."""
+    from planners.terrain import HeightMap
+
+    sets = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0",
+            "scenario.duration=6.0", "planner.footholds=terrain"]
+    s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", sets), keep_log=True)
+    assert s["status"] == "timeout" and not s["fell"], s["status"]
+    assert s["planner"]["footholds_moved"] > 0  # the case needs the rule
+    log, heights = s.log, HeightMap(paper_course().blocks)
+    stance, feet, touching = log["stance"], log["feet_pos"], log["foot_contact"]
+    landed = np.argwhere(stance[1:] & ~stance[:-1])  # (tick before landing, foot)
+    settled = np.minimum(landed[:, 0] + 21, len(stance) - 1)  # 20 ms after landing
+    assert len(landed) > 30
+    clear = heights.edge_distance(feet[settled, landed[:, 1], :2])
+    assert clear.min() > 0.028, clear.min()
+    walking = (log["t"] > 1.0)[:, None] & stance
+    assert touching[walking].mean() > 0.95
+    assert s["base_max_tilt_deg"] < 15.0
