@@ -20,33 +20,37 @@ class HeightMap:
     """Heights and edge distances of the blocks of a course, for many points at once (n x 2 arrays)."""
 
     def __init__(self, blocks: tuple[Block, ...]) -> None:
-        self.boxes = [b for b in blocks if b.shape == "box"]
-        self.discs = [b for b in blocks if b.shape == "disc"]
+        boxes = [b for b in blocks if b.shape == "box"]
+        discs = [b for b in blocks if b.shape == "disc"]
+        self._box_c = np.array([b.center for b in boxes], float).reshape(-1, 2)
+        self._box_h = np.array([b.size for b in boxes], float).reshape(-1, 2) / 2.0
+        self._disc_c = np.array([b.center for b in discs], float).reshape(-1, 2)
+        self._disc_r = np.array([b.size[0] for b in discs], float)
+        self._tops = np.array([b.height for b in boxes] + [b.height for b in discs], float)
 
-    def _signed(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Signed distances (n x blocks; < 0 inside) to each block's outline and the blocks' heights."""
-        cols, tops = [], []
-        for b in self.boxes:
-            q = np.abs(xy - b.center) - np.multiply(b.size, 0.5)
-            outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
-            cols.append(outside + np.minimum(q.max(axis=1), 0.0))
-            tops.append(b.height)
-        for b in self.discs:
-            cols.append(np.linalg.norm(xy - b.center, axis=1) - b.size[0])
-            tops.append(b.height)
-        if not cols:
-            return np.full((len(xy), 0), np.inf), np.zeros(0)
-        return np.column_stack(cols), np.asarray(tops)
+    def _signed(self, xy: np.ndarray) -> np.ndarray:
+        """Signed distances (blocks x n, boxes then discs; < 0 inside) to each block's outline (the
+        points along the inner axis: numpy's broadcasting is slow over short inner axes)."""
+        x, y = xy[:, 0], xy[:, 1]
+        qx = np.abs(x - self._box_c[:, :1]) - self._box_h[:, :1]
+        qy = np.abs(y - self._box_c[:, 1:]) - self._box_h[:, 1:]
+        box = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)
+        disc = np.hypot(x - self._disc_c[:, :1], y - self._disc_c[:, 1:]) - self._disc_r[:, None]
+        return np.vstack([box, disc])
+
+    def query(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The ground's height (m) at each point (the highest block containing it, else 0) and the
+        distance (m) to the nearest block edge (inf without blocks)."""
+        sd = self._signed(np.atleast_2d(np.asarray(xy, float)))
+        return np.where(sd < 0.0, self._tops[:, None], 0.0).max(axis=0, initial=0.0), np.abs(sd).min(axis=0, initial=np.inf)
 
     def height(self, xy: np.ndarray) -> np.ndarray:
-        """The ground's height (m) at each point: the highest block containing it, else 0."""
-        sd, tops = self._signed(np.atleast_2d(xy))
-        return np.where(sd < 0.0, tops, 0.0).max(axis=1, initial=0.0)
+        """The ground's height (m) at each point."""
+        return self.query(xy)[0]
 
     def edge_distance(self, xy: np.ndarray) -> np.ndarray:
-        """Distance (m) from each point to the nearest block edge (inf without blocks)."""
-        sd, _ = self._signed(np.atleast_2d(xy))
-        return np.abs(sd).min(axis=1, initial=np.inf)
+        """The distance (m) from each point to the nearest block edge."""
+        return self.query(xy)[1]
 
 
 class TerrainFootholds:
@@ -55,6 +59,9 @@ class TerrainFootholds:
     ``margin``: the least distance (m) of a foothold from a block edge; ``reach``: how far (m) a
     foothold may move from the nominal one; ``resolution``: the search grid's spacing (m).
     """
+
+    CHUNK = 128
+    """Candidates tested per step of the search."""
 
     def __init__(self, heights: HeightMap, margin: float = 0.045, reach: float = 0.08, resolution: float = 0.005) -> None:
         self.map = heights
@@ -70,14 +77,18 @@ class TerrainFootholds:
 
     def choose(self, nominal_xy: np.ndarray) -> tuple[np.ndarray, float]:
         """The foothold (x, y) nearest to ``nominal_xy`` that is ``margin`` from every edge, and the
-        ground's height there."""
-        if self.map.edge_distance(nominal_xy)[0] >= self.margin:
-            return np.asarray(nominal_xy, float), float(self.map.height(nominal_xy)[0])
-        cand = nominal_xy + self._offsets
-        ok = np.flatnonzero(self.map.edge_distance(cand) >= self.margin)
-        if ok.size == 0:
-            self.unsafe += 1
-            return np.asarray(nominal_xy, float), float(self.map.height(nominal_xy)[0])
-        self.moved += 1
-        xy = cand[ok[0]]
-        return xy, float(self.map.height(xy)[0])
+        ground's height there (the search grid, nearest first, in chunks: most footholds are near
+        their nominal one, and a swing's start is one tick)."""
+        nominal_xy = np.asarray(nominal_xy, float)
+        z0, clear = self.map.query(nominal_xy)
+        if clear[0] >= self.margin:
+            return nominal_xy, float(z0[0])
+        for k in range(0, len(self._offsets), self.CHUNK):
+            cand = nominal_xy + self._offsets[k:k + self.CHUNK]
+            z, clear = self.map.query(cand)
+            ok = np.flatnonzero(clear >= self.margin)
+            if ok.size:
+                self.moved += 1
+                return cand[ok[0]], float(z[ok[0]])
+        self.unsafe += 1
+        return nominal_xy, float(z0[0])

@@ -40,7 +40,9 @@ class WalkingPlanner(Planner):
       touches: the controller does not know the blocks, so a foot that steps off one then aims for
       the ground the others stand on (aimed at its lift-off height it can stop on the block's rim,
       a stance foot in the air, and the robot tips over that corner); a foot that steps onto one
-      touches down early either way.
+      touches down early either way. With a :class:`~planners.terrain.TerrainFootholds`
+      (``planner.footholds = "terrain"``) the planner knows them: the foothold moves to the nearest
+      point clear of every block edge and aims at the ground's height there.
     - With a :class:`~planners.com_mpc.ComMPC` (``planner.com = "mpc"``): the CoM's horizontal
       reference is the model-predictive plan, re-solved at its rate from the measured CoM over the
       contact sequence the scheduler forecasts, tracking the "+*" reference above; a swing's

@@ -140,11 +140,20 @@ def test_campaign_workers_end_with_their_parent(tmp_path):
     ("controller.observer_gain=0.0", ["controller.observer_gain", "> 0"]),
     ("planner.min_normal_force=nan", ["planner.min_normal_force", "finite"]),
     ('planner.foothold_height="ground"', ["planner.foothold_height", "lift_off", "lowest_stance"]),
+    ('planner.footholds="map"', ["planner.footholds", "blind", "terrain"]),
+    ("planner.foothold_margin=0.0", ["planner.foothold_margin", "> 0"]),
 ])
 def test_values_that_cannot_be_right_name_key_value_and_what_is_allowed(override, words):
     with pytest.raises((ConfigError, ParameterError, WaiterError)) as info:
         load_config(None, [override])
     for w in words:
+        assert w in str(info.value), (w, str(info.value))
+
+
+def test_terrain_footholds_refuse_a_blind_height_rule():
+    with pytest.raises(ParameterError) as info:
+        load_config(None, ['planner.footholds="terrain"', 'planner.foothold_height="lowest_stance"'])
+    for w in ("planner.foothold_height", "lowest_stance", "lift_off", "terrain"):
         assert w in str(info.value), (w, str(info.value))
 
 
