@@ -72,9 +72,12 @@ def test_a_log_is_replaced_atomically_or_not_at_all(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_ctrl_c_keeps_the_summary_and_log_of_what_ran(tmp_path):
     js, lg = tmp_path / "s.json", tmp_path / "s.npz"
+    # Ctrl-C's default action in the child even when the suite runs as a background job (a shell
+    # starts those with SIGINT ignored, and Python keeps an ignored SIGINT ignored)
     proc = subprocess.Popen([sys.executable, "-m", "benchmarks", "run", "--set", "scenario.name=stand", "--set",
                              "scenario.duration=60", "--json", str(js), "--log", str(lg)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     seen = ""
     while time.monotonic() < deadline and "t = " not in seen:
