@@ -6,6 +6,7 @@ import pytest
 from benchmarks.campaign.grid import CONFIG_DIR
 from benchmarks.config import load_config
 from benchmarks.episode import run_episode
+from planners.terrain import HeightMap
 from robots import paper_course
 
 
@@ -119,6 +120,10 @@ def test_literal_paper_object_task_loses_the_object():
     assert s["slip_max_m"] > 0.005
 
 
+RIM_CASE = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0"]
+"""Seed 0's perturbed start, where a blind foot stepping off plate_1 stops on its rim."""
+
+
 @pytest.mark.slow
 def test_a_foot_stepping_off_a_block_lands_on_the_ground():
     """Seed 0's perturbed start with the quintic planner and the 6 cm cube: the back-right foot
@@ -126,8 +131,7 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
     ``planner.foothold_height = lift_off``) it stops on the rim, in the air, and the robot tips over
     that corner within 0.3 s (a fall at 3.5 s); aimed at the ground the other feet stand on
     (``lowest_stance``), it lands there."""
-    sets = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0",
-            "scenario.duration=4.5"]
+    sets = [*RIM_CASE, "scenario.duration=4.5"]
     on_rim = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lift_off"]))
     assert on_rim["status"] == "fall" and 3.3 < on_rim["failure_time_s"] < 4.0, on_rim["status"]  # the case is the rim
     s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lowest_stance"]), keep_log=True)
@@ -152,10 +156,7 @@ def test_terrain_footholds_keep_every_touchdown_off_the_block_edges():
     """The rim case above with ``planner.footholds = terrain``: every foot that lands stands with
     its sphere (0.028 m) clear of every block edge, in contact through its stance, and the robot
     walks on over plate_1 and disc_1 upright."""
-    from planners.terrain import HeightMap
-
-    sets = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0",
-            "scenario.duration=6.0", "planner.footholds=terrain"]
+    sets = [*RIM_CASE, "scenario.duration=6.0", "planner.footholds=terrain"]
     s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", sets), keep_log=True)
     assert s["status"] == "timeout" and not s["fell"], s["status"]
     assert s["planner"]["footholds_moved"] > 0  # the case needs the rule
