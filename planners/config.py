@@ -46,11 +46,15 @@ class PlannerConfig:
     footholds: str = "blind"
     """``blind``: the planner does not know the blocks (the foothold's height as ``foothold_height``
     says); ``terrain``: it reads the course's height map (planners/terrain.py): a foothold moves to
-    the nearest point at least ``foothold_margin`` from every block edge, within ``foothold_reach``,
-    and aims at the ground's height there."""
-    foothold_margin: float = 0.045
-    """terrain: least distance (m) of a foothold from a block edge (the foot sphere's 0.028 m radius
-    plus the swing's tracking error)."""
+    the nearest point within ``foothold_reach`` that is ``foothold_margin`` from every higher block
+    and ``foothold_top_margin`` inside the one it stands on, and aims at the ground's height there."""
+    foothold_margin: float = 0.06
+    """terrain: least distance (m) of a foothold from the outline of a block higher than its ground
+    (the foot sphere's 0.028 m radius, the 0.5-1.3 cm its centre trails the foot frame and the
+    swing's shortfall; planners/terrain.py)."""
+    foothold_top_margin: float = 0.03
+    """terrain: least distance (m) of a foothold inside the outline of the block it stands on (the
+    sphere's centre over the top: the trailing distance and the shortfall)."""
     foothold_reach: float = 0.08
     """terrain: how far (m) a foothold may move from the nominal one."""
     min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
@@ -99,7 +103,7 @@ class PlannerConfig:
         if self.footholds == "terrain" and self.foothold_height != "lift_off":
             raise ParameterError("planner.foothold_height", self.foothold_height,
                                  "its default (lift_off) with planner.footholds = terrain, which aims at the map's height")
-        for key in ("foothold_margin", "foothold_reach"):
+        for key in ("foothold_margin", "foothold_top_margin", "foothold_reach"):
             require_positive(f"planner.{key}", getattr(self, key))
         if self.com not in COM_PLANNERS:
             raise UnknownNameError("planner.com", self.com, COM_PLANNERS)

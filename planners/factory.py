@@ -44,7 +44,7 @@ def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.n
                       adapt=cfg.adapt_gait)
     gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
     mpc = ComMPC(scene.robot.mass, o.mass, cfg.mpc_options()) if cfg.com == "mpc" else None
-    terrain = TerrainFootholds(HeightMap(course.blocks), cfg.foothold_margin, cfg.foothold_reach) if cfg.footholds == "terrain" else None
+    terrain = TerrainFootholds(HeightMap(course.blocks), cfg.foothold_margin, cfg.foothold_top_margin, cfg.foothold_reach) if cfg.footholds == "terrain" else None
     planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,
                              raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S, com_mpc=mpc,
                              foothold_height=cfg.foothold_height, terrain=terrain)

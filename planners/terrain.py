@@ -2,11 +2,19 @@
 
 A perceptive walker knows the ground it steps on (an elevation map from its cameras or a map of the
 site); here the map is the course's block list, exact: the height at a point is the top of the block
-under it, 0 elsewhere, and the distance to the nearest edge is analytic (box: to its rectangle,
-disc: to its circle). A swing's nominal foothold (planners/walking.py) moves to the nearest point of
-a grid around it whose distance to every edge is at least ``margin`` (the foot sphere's radius plus
-the swing's tracking error), and aims at that point's height. Without a safe point in reach the
-nominal foothold is kept.
+under it, 0 elsewhere, and distances to the outlines are analytic (box: to its rectangle, disc: to
+its circle). A foot near an outline is in one of two places, with different needs:
+
+- beside a block higher than the ground it stands on, its sphere can catch the block's face or top
+  edge: it needs the sphere's radius from the outline, plus the distance its sphere's centre trails
+  the foot frame (0.5-1.3 cm on the course) and the swing's shortfall (0.5-2 cm);
+- on top of a block, its sphere rests on the top while its centre is inside the outline: it needs
+  only the trailing distance and the shortfall.
+
+A swing's nominal foothold (planners/walking.py) moves to the nearest point of a grid around it
+that is at least ``margin`` from the outline of every higher block and at least ``top_margin``
+inside the outline of the block it stands on, and aims at that point's height. Without a safe
+point in reach the nominal foothold is kept.
 """
 
 from __future__ import annotations
@@ -38,34 +46,39 @@ class HeightMap:
         disc = np.hypot(x - self._disc_c[:, :1], y - self._disc_c[:, 1:]) - self._disc_r[:, None]
         return np.vstack([box, disc])
 
-    def query(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The ground's height (m) at each point (the highest block containing it, else 0) and the
-        distance (m) to the nearest block edge (inf without blocks)."""
+    def query(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per point: the ground's height (m: the highest block containing it, else 0), the distance
+        (m) to the outline of the nearest block higher than that ground (a face beside the point),
+        and the distance inside the outline of the block it stands on (inf for both without such a
+        block)."""
         sd = self._signed(np.atleast_2d(np.asarray(xy, float)))
-        return np.where(sd < 0.0, self._tops[:, None], 0.0).max(axis=0, initial=0.0), np.abs(sd).min(axis=0, initial=np.inf)
+        ground = np.where(sd < 0.0, self._tops[:, None], 0.0).max(axis=0, initial=0.0)
+        higher = self._tops[:, None] > ground + 1e-9
+        face = np.where(higher, sd, np.inf).min(axis=0, initial=np.inf)
+        top = np.where((sd < 0.0) & ~higher, -sd, np.inf).min(axis=0, initial=np.inf)
+        return ground, face, top
 
     def height(self, xy: np.ndarray) -> np.ndarray:
         """The ground's height (m) at each point."""
         return self.query(xy)[0]
 
-    def edge_distance(self, xy: np.ndarray) -> np.ndarray:
-        """The distance (m) from each point to the nearest block edge."""
-        return self.query(xy)[1]
-
 
 class TerrainFootholds:
     """The foothold rule of ``planner.footholds = "terrain"``.
 
-    ``margin``: the least distance (m) of a foothold from a block edge; ``reach``: how far (m) a
-    foothold may move from the nominal one; ``resolution``: the search grid's spacing (m).
+    ``margin``: the least distance (m) of a foothold from the outline of a block higher than its
+    ground; ``top_margin``: the least distance (m) inside the outline of the block it stands on;
+    ``reach``: how far (m) a foothold may move from the nominal one; ``resolution``: the search
+    grid's spacing (m).
     """
 
     CHUNK = 128
     """Candidates tested per step of the search."""
 
-    def __init__(self, heights: HeightMap, margin: float = 0.045, reach: float = 0.08, resolution: float = 0.005) -> None:
+    def __init__(self, heights: HeightMap, margin: float = 0.06, top_margin: float = 0.03, reach: float = 0.08,
+                 resolution: float = 0.005) -> None:
         self.map = heights
-        self.margin = margin
+        self.margin, self.top_margin = margin, top_margin
         r = np.arange(-reach, reach + 1e-9, resolution)
         grid = np.stack(np.meshgrid(r, r), axis=-1).reshape(-1, 2)
         grid = grid[np.linalg.norm(grid, axis=1) <= reach + 1e-9]
@@ -76,17 +89,17 @@ class TerrainFootholds:
         """Footholds with no safe point in reach (kept nominal)."""
 
     def choose(self, nominal_xy: np.ndarray) -> tuple[np.ndarray, float]:
-        """The foothold (x, y) nearest to ``nominal_xy`` that is ``margin`` from every edge, and the
-        ground's height there (the search grid, nearest first, in chunks: most footholds are near
-        their nominal one, and a swing's start is one tick)."""
+        """The foothold (x, y) nearest to ``nominal_xy`` that is safe (the margins), and the ground's
+        height there (the search grid, nearest first, in chunks: most footholds are near their
+        nominal one, and a swing's start is one tick)."""
         nominal_xy = np.asarray(nominal_xy, float)
-        z0, clear = self.map.query(nominal_xy)
-        if clear[0] >= self.margin:
+        z0, face, top = self.map.query(nominal_xy)
+        if face[0] >= self.margin and top[0] >= self.top_margin:
             return nominal_xy, float(z0[0])
         for k in range(0, len(self._offsets), self.CHUNK):
             cand = nominal_xy + self._offsets[k:k + self.CHUNK]
-            z, clear = self.map.query(cand)
-            ok = np.flatnonzero(clear >= self.margin)
+            z, face, top = self.map.query(cand)
+            ok = np.flatnonzero((face >= self.margin) & (top >= self.top_margin))
             if ok.size:
                 self.moved += 1
                 return cand[ok[0]], float(z[ok[0]])

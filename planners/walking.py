@@ -42,7 +42,8 @@ class WalkingPlanner(Planner):
       a stance foot in the air, and the robot tips over that corner); a foot that steps onto one
       touches down early either way. With a :class:`~planners.terrain.TerrainFootholds`
       (``planner.footholds = "terrain"``) the planner knows them: the foothold moves to the nearest
-      point clear of every block edge and aims at the ground's height there.
+      point clear of the faces of the blocks beside it and inside the top of the one it stands on,
+      and aims at the ground's height there.
     - With a :class:`~planners.com_mpc.ComMPC` (``planner.com = "mpc"``): the CoM's horizontal
       reference is the model-predictive plan, re-solved at its rate from the measured CoM over the
       contact sequence the scheduler forecasts, tracking the "+*" reference above; a swing's

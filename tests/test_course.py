@@ -154,8 +154,9 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
 @pytest.mark.slow
 def test_terrain_footholds_keep_every_touchdown_off_the_block_edges():
     """The rim case above with ``planner.footholds = terrain``: every foot that lands stands with
-    its sphere (0.028 m) clear of every block edge, in contact through its stance, and the robot
-    walks on over plate_1 and disc_1 upright."""
+    its sphere (0.028 m) clear of the face of every block beside it and inside the top of the
+    block it stands on (not on a rim), in contact through its stance, and the robot walks on over
+    plate_1 and disc_1 upright."""
     sets = [*RIM_CASE, "scenario.duration=6.0", "planner.footholds=terrain"]
     s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", sets), keep_log=True)
     assert s["status"] == "timeout" and not s["fell"], s["status"]
@@ -165,8 +166,8 @@ def test_terrain_footholds_keep_every_touchdown_off_the_block_edges():
     landed = np.argwhere(stance[1:] & ~stance[:-1])  # (tick before landing, foot)
     settled = np.minimum(landed[:, 0] + 21, len(stance) - 1)  # 20 ms after landing
     assert len(landed) > 30
-    clear = heights.edge_distance(feet[settled, landed[:, 1], :2])
-    assert clear.min() > 0.028, clear.min()
+    _, face, top = heights.query(feet[settled, landed[:, 1], :2])
+    assert face.min() > 0.028 and top.min() > 0.01, (face.min(), top.min())
     walking = (log["t"] > 1.0)[:, None] & stance
     assert touching[walking].mean() > 0.95
     assert s["base_max_tilt_deg"] < 15.0

@@ -145,6 +145,7 @@ def test_campaign_workers_end_with_their_parent(tmp_path):
     ('planner.foothold_height="ground"', ["planner.foothold_height", "lift_off", "lowest_stance"]),
     ('planner.footholds="map"', ["planner.footholds", "blind", "terrain"]),
     ("planner.foothold_margin=0.0", ["planner.foothold_margin", "> 0"]),
+    ("planner.foothold_top_margin=-0.01", ["planner.foothold_top_margin", "> 0"]),
 ])
 def test_values_that_cannot_be_right_name_key_value_and_what_is_allowed(override, words):
     with pytest.raises((ConfigError, ParameterError, WaiterError)) as info:

@@ -24,31 +24,52 @@ def test_edge_distances_follow_the_outlines():
     cx, cy = plate.center
     pts = np.array([plate.center, (cx, cy - plate.size[1] / 2 - 0.03), (cx + plate.size[0] / 2 + 0.03, cy + plate.size[1] / 2 + 0.04),
                     (disc.center[0], disc.center[1] + disc.size[0] - 0.02)])
-    assert MAP.edge_distance(pts) == pytest.approx([plate.size[1] / 2, 0.03, 0.05, 0.02])
-    assert HeightMap(()).edge_distance(pts).tolist() == [np.inf] * 4
-    assert HeightMap(()).height(pts).tolist() == [0.0] * 4
+    _, face, top = MAP.query(pts)
+    assert np.minimum(face, top) == pytest.approx([plate.size[1] / 2, 0.03, 0.05, 0.02])
+    assert [x.tolist() for x in HeightMap(()).query(pts)] == [[0.0] * 4, [np.inf] * 4, [np.inf] * 4]
+
+
+def test_beside_a_face_and_on_a_top_are_told_apart():
+    """A point on the floor near plate_1 is beside its face (the distance to the outline), a point
+    on the plate is on its top (the distance inside the outline); the floor has no top, and the
+    only block higher than the plate is the bar, 2 m away."""
+    plate = BLOCKS["plate_1"]
+    cx, cy = plate.center
+    edge = cy - plate.size[1] / 2
+    z, face, top = MAP.query(np.array([(cx, edge - 0.03), (cx, edge + 0.02)]))
+    assert z == pytest.approx([0.0, plate.height])
+    bar = BLOCKS["bar"]  # the point is within the bar's x span: the distance is along y
+    assert face[0] == pytest.approx(0.03) and face[1] == pytest.approx(edge + 0.02 - bar.center[1] - bar.size[1] / 2)
+    assert top[0] == np.inf and top[1] == pytest.approx(0.02)
 
 
 @pytest.mark.parametrize("inside", [+0.01, -0.01])
 def test_a_foothold_on_an_edge_moves_to_the_nearest_safe_point(inside):
-    """A nominal foothold 1 cm either side of plate_1's far edge moves across it to the nearest point
-    ``margin`` away from every edge, and aims at the ground's height there."""
+    """A nominal foothold 1 cm either side of plate_1's far edge moves to the nearest safe point:
+    ``top_margin`` inside the plate (from 1 cm inside) or ``margin`` beside its face (from 1 cm
+    outside: the plate's top is further), and aims at the ground's height there."""
     plate = BLOCKS["plate_1"]
-    rule = TerrainFootholds(MAP, margin=0.045, reach=0.08)
+    rule = TerrainFootholds(MAP, margin=0.06, top_margin=0.03, reach=0.08)
     edge = plate.center[1] - plate.size[1] / 2
     nominal = np.array([plate.center[0], edge + inside])
     xy, z = rule.choose(nominal)
-    assert MAP.edge_distance(xy)[0] >= 0.045 - 1e-9
-    assert np.linalg.norm(xy - nominal) <= 0.045 + 0.01 + 0.005  # nearest, on the search grid
-    assert z == pytest.approx(plate.height if xy[1] > edge else 0.0)
+    _, face, top = MAP.query(xy)
+    if inside > 0:  # on the plate, 3 cm in
+        assert xy[1] > edge and top[0] >= 0.03 - 1e-9 and z == pytest.approx(plate.height)
+        assert np.linalg.norm(xy - nominal) <= 0.03 - 0.01 + 0.005
+    else:  # 2 cm more to the top's 3 cm than to the face's 6 cm: it climbs onto the plate
+        assert xy[1] > edge and top[0] >= 0.03 - 1e-9 and z == pytest.approx(plate.height)
+        assert np.linalg.norm(xy - nominal) <= 0.03 + 0.01 + 0.005
     assert rule.moved == 1 and rule.unsafe == 0
-    safe = np.array([plate.center[0], edge - 0.06])
+    safe = np.array([plate.center[0], edge - 0.07])
     assert rule.choose(safe)[0] == pytest.approx(safe) and rule.moved == 1  # a safe one stays
+    xy, z = rule.choose(np.array([plate.center[0], edge - 0.045]))  # beside the face: out to 6 cm
+    assert xy[1] == pytest.approx(edge - 0.06, abs=0.005 + 1e-9) and MAP.query(xy)[1][0] >= 0.06 - 1e-9 and z == 0.0
 
 
 def test_no_safe_point_in_reach_keeps_the_nominal_foothold():
     plate = BLOCKS["plate_1"]
-    rule = TerrainFootholds(MAP, margin=0.2, reach=0.05)
+    rule = TerrainFootholds(MAP, margin=0.2, top_margin=0.2, reach=0.05)  # the plate is 0.2 m deep
     nominal = np.array(plate.center)
     xy, z = rule.choose(nominal)
     assert xy == pytest.approx(nominal) and z == pytest.approx(plate.height) and rule.unsafe == 1
