@@ -45,21 +45,16 @@ def test_beside_a_face_and_on_a_top_are_told_apart():
 
 @pytest.mark.parametrize("inside", [+0.01, -0.01])
 def test_a_foothold_on_an_edge_moves_to_the_nearest_safe_point(inside):
-    """A nominal foothold 1 cm either side of plate_1's far edge moves to the nearest safe point:
-    ``top_margin`` inside the plate (from 1 cm inside) or ``margin`` beside its face (from 1 cm
-    outside: the plate's top is further), and aims at the ground's height there."""
+    """A nominal foothold 1 cm either side of plate_1's far edge moves to the nearest safe point,
+    ``top_margin`` inside the plate: from 1 cm outside that is 4 cm away, the point ``margin``
+    beside the face 5 cm; it aims at the plate's height."""
     plate = BLOCKS["plate_1"]
     rule = TerrainFootholds(MAP, margin=0.06, top_margin=0.03, reach=0.08)
     edge = plate.center[1] - plate.size[1] / 2
     nominal = np.array([plate.center[0], edge + inside])
     xy, z = rule.choose(nominal)
-    _, face, top = MAP.query(xy)
-    if inside > 0:  # on the plate, 3 cm in
-        assert xy[1] > edge and top[0] >= 0.03 - 1e-9 and z == pytest.approx(plate.height)
-        assert np.linalg.norm(xy - nominal) <= 0.03 - 0.01 + 0.005
-    else:  # 2 cm more to the top's 3 cm than to the face's 6 cm: it climbs onto the plate
-        assert xy[1] > edge and top[0] >= 0.03 - 1e-9 and z == pytest.approx(plate.height)
-        assert np.linalg.norm(xy - nominal) <= 0.03 + 0.01 + 0.005
+    assert xy[1] > edge and MAP.query(xy)[2][0] >= 0.03 - 1e-9 and z == pytest.approx(plate.height)
+    assert np.linalg.norm(xy - nominal) <= 0.03 - inside + 0.005  # nearest, on the search grid
     assert rule.moved == 1 and rule.unsafe == 0
     safe = np.array([plate.center[0], edge - 0.07])
     assert rule.choose(safe)[0] == pytest.approx(safe) and rule.moved == 1  # a safe one stays
