@@ -81,12 +81,17 @@ class TerrainFootholds:
         self.margin, self.top_margin = margin, top_margin
         r = np.arange(-reach, reach + 1e-9, resolution)
         grid = np.stack(np.meshgrid(r, r), axis=-1).reshape(-1, 2)
-        grid = grid[np.linalg.norm(grid, axis=1) <= reach + 1e-9]
-        self._offsets = grid[np.argsort(np.linalg.norm(grid, axis=1), kind="stable")]  # nearest first
+        norms = np.linalg.norm(grid, axis=1)
+        order = np.argsort(norms, kind="stable")  # nearest first
+        self._offsets = grid[order[norms[order] <= reach + 1e-9]]
         self.moved = 0
         """Footholds moved off an edge so far."""
         self.unsafe = 0
         """Footholds with no safe point in reach (kept nominal)."""
+
+    def _safe(self, face: np.ndarray, top: np.ndarray) -> np.ndarray:
+        """Which points (the distances of :meth:`HeightMap.query`) keep both margins."""
+        return (face >= self.margin) & (top >= self.top_margin)
 
     def choose(self, nominal_xy: np.ndarray) -> tuple[np.ndarray, float]:
         """The foothold (x, y) nearest to ``nominal_xy`` that is safe (the margins), and the ground's
@@ -94,12 +99,12 @@ class TerrainFootholds:
         nominal one, and a swing's start is one tick)."""
         nominal_xy = np.asarray(nominal_xy, float)
         z0, face, top = self.map.query(nominal_xy)
-        if face[0] >= self.margin and top[0] >= self.top_margin:
+        if self._safe(face, top)[0]:
             return nominal_xy, float(z0[0])
         for k in range(0, len(self._offsets), self.CHUNK):
             cand = nominal_xy + self._offsets[k:k + self.CHUNK]
             z, face, top = self.map.query(cand)
-            ok = np.flatnonzero((face >= self.margin) & (top >= self.top_margin))
+            ok = np.flatnonzero(self._safe(face, top))
             if ok.size:
                 self.moved += 1
                 return cand[ok[0]], float(z[ok[0]])
