@@ -40,14 +40,16 @@ class PlannerConfig:
     """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
     raibert_gain: float = 0.5
     foothold_height: str = "lift_off"
-    """The height a swing aims at: ``lift_off`` = the foot's own at lift-off; ``lowest_stance`` =
-    the lower of that and the lowest foot that stays down and touches (a foot that steps off a
-    block aims at the ground; planners/walking.py, results/README.md, footholds)."""
-    footholds: str = "blind"
-    """``blind``: the planner does not know the blocks (the foothold's height as ``foothold_height``
-    says); ``terrain``: it reads the course's height map (planners/terrain.py): a foothold moves to
-    the nearest point within ``foothold_reach`` that is ``foothold_margin`` from every higher block
-    and ``foothold_top_margin`` inside the one it stands on, and aims at the ground's height there."""
+    """``blind`` footholds: the height a swing aims at: ``lift_off`` = the foot's own at lift-off;
+    ``lowest_stance`` = the lower of that and the lowest foot that stays down and touches (a foot
+    that steps off a block aims at the ground; planners/walking.py, results/README.md, footholds)."""
+    footholds: str = "terrain"
+    """``terrain``: the planner reads the course's height map (planners/terrain.py): a foothold moves
+    to the nearest point within ``foothold_reach`` that is ``foothold_margin`` from every higher
+    block and ``foothold_top_margin`` inside the one it stands on, and aims at the ground's height
+    there; ``blind``: it does not know the blocks, as the paper's controller (the foothold's height
+    as ``foothold_height`` says; a foot can come down on a block's rim: results/README.md,
+    footholds)."""
     foothold_margin: float = 0.06
     """terrain: least distance (m) of a foothold from the outline of a block higher than its ground
     (the foot sphere's 0.028 m radius, the 0.5-1.3 cm its centre trails the foot frame and the
@@ -102,7 +104,8 @@ class PlannerConfig:
             raise UnknownNameError("planner.footholds", self.footholds, FOOTHOLD_RULES)
         if self.footholds == "terrain" and self.foothold_height != "lift_off":
             raise ParameterError("planner.foothold_height", self.foothold_height,
-                                 "its default (lift_off) with planner.footholds = terrain, which aims at the map's height")
+                                 "its default (lift_off) with planner.footholds = terrain, which aims at the map's height "
+                                 "(lowest_stance is a rule of planner.footholds = blind)")
         for key in ("foothold_margin", "foothold_top_margin", "foothold_reach"):
             require_positive(f"planner.{key}", getattr(self, key))
         if self.com not in COM_PLANNERS:

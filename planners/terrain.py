@@ -7,7 +7,8 @@ its circle). A foot near an outline is in one of two places, with different need
 
 - beside a block higher than the ground it stands on, its sphere can catch the block's face or top
   edge: it needs the sphere's radius from the outline, plus the distance its sphere's centre trails
-  the foot frame (0.5-1.3 cm on the course) and the swing's shortfall (0.5-2 cm);
+  the foot frame (0.5-1.3 cm on the course) and the swing's shortfall (a few millimetres with the
+  default swing gains, 0.5-2 cm with the public code's 250 / 50: wbc/config.py, kp_swing);
 - on top of a block, its sphere rests on the top while its centre is inside the outline: it needs
   only the trailing distance and the shortfall.
 

@@ -50,6 +50,9 @@ class WalkingPlanner(Planner):
       foothold is the plan's CoM at the mid-stance after touchdown plus the nominal offset (the plan
       starts from the measured state, so no Raibert term is added); the plan itself predicts the
       footholds of later swings at the reference CoM.
+    - Each swing's landing is measured against its foothold (the horizontal distance at the tick
+      the schedule puts the foot down: :attr:`touchdown_errors`; the run summary's
+      ``planner.touchdown_error_median_m`` and ``_max_m``).
 
     Everything that depends on time only (object and CoM references) is tabulated at every control
     tick when the plan starts (:meth:`reset`); each swing is tabulated when it starts. A tick then
@@ -80,6 +83,9 @@ class WalkingPlanner(Planner):
         self.mpc = com_mpc
         self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the last MPC solve
         self._targets = np.zeros((4, 3))  # each foot's foothold of its last swing
+        self._aimed = np.zeros(4, dtype=bool)  # a foot swinging to self._targets, not landed yet
+        self.touchdown_errors: list[float] = []
+        """Horizontal distance (m) from each landed foot to the foothold its swing aimed at."""
 
     @property
     def duration(self) -> float:
@@ -91,6 +97,8 @@ class WalkingPlanner(Planner):
         self.com_z0 = float(estimate.com[2])
         self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
+        self._aimed[:] = False
+        self.touchdown_errors.clear()
         if self.terrain is not None:  # the foot frame's height above the ground it stands on
             self.foot_z0 = float(np.median(estimate.feet[:, 2] - self.terrain.map.height(estimate.feet[:, :2])))
         r = self.refs
@@ -152,6 +160,7 @@ class WalkingPlanner(Planner):
                 target[:2], ground = self.terrain.choose(target[:2])
                 target[2] = ground + self.foot_z0
             self._targets[i] = target
+            self._aimed[i] = True
             self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
         self._swing_key = (pair, start)
 
@@ -219,6 +228,11 @@ class WalkingPlanner(Planner):
             r.foot_pos[landed] = estimate.feet[landed]
             r.foot_vel[landed] = 0.0
             r.foot_acc[landed] = 0.0
+            aimed = landed & self._aimed
+            if aimed.any():
+                miss = estimate.feet[aimed, :2] - self._targets[aimed, :2]
+                self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
+                self._aimed[aimed] = False
         self._stance_prev[:] = contact.stance
         if self.mpc is not None:
             if self._plan is None or t - self._plan[0] >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
@@ -231,6 +245,9 @@ class WalkingPlanner(Planner):
     def describe(self) -> dict:
         out = {**super().describe(), "early_touchdowns": self.gait.early_touchdowns, "late_touchdowns": self.gait.late_touchdowns,
                "stance_s": self.gait.stance_s, "swing_s": self.gait.swing_s}
+        if self.touchdown_errors:
+            e = np.asarray(self.touchdown_errors)
+            out.update(touchdown_error_median_m=float(np.median(e)), touchdown_error_max_m=float(e.max()))
         if self.mpc is not None:
             out.update(self.mpc.stats())
         if self.terrain is not None:

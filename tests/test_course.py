@@ -122,6 +122,9 @@ def test_literal_paper_object_task_loses_the_object():
 
 RIM_CASE = ["planner.name=quintic", "object.side=0.06", "object.mass=0.2", "object.friction=0.4", "scenario.seed=0"]
 """Seed 0's perturbed start, where a blind foot stepping off plate_1 stops on its rim."""
+PAPER_FEET = ["planner.footholds=blind", "controller.kp_swing=250", "controller.kd_swing=50"]
+"""The paper's controller's feet: blind footholds and the public code's swing gains (with the
+default gains the rim case's foot lands past the rim, where it is aimed)."""
 
 
 @pytest.mark.slow
@@ -130,8 +133,8 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
     steps off plate_1's far edge at about 3.3 s. Aimed at its lift-off height (the plate's top,
     ``planner.foothold_height = lift_off``) it stops on the rim, in the air, and the robot tips over
     that corner within 0.3 s (a fall at 3.5 s); aimed at the ground the other feet stand on
-    (``lowest_stance``), it lands there."""
-    sets = [*RIM_CASE, "scenario.duration=4.5"]
+    (``lowest_stance``), it lands there (both with the paper's swing gains, :data:`PAPER_FEET`)."""
+    sets = [*RIM_CASE, *PAPER_FEET, "scenario.duration=4.5"]
     on_rim = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lift_off"]))
     assert on_rim["status"] == "fall" and 3.3 < on_rim["failure_time_s"] < 4.0, on_rim["status"]  # the case is the rim
     s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", [*sets, "planner.foothold_height=lowest_stance"]), keep_log=True)
@@ -153,11 +156,11 @@ def test_a_foot_stepping_off_a_block_lands_on_the_ground():
 
 @pytest.mark.slow
 def test_terrain_footholds_keep_every_touchdown_off_the_block_edges():
-    """The rim case above with ``planner.footholds = terrain``: every foot that lands stands with
-    its sphere (0.028 m) clear of the face of every block beside it and inside the top of the
-    block it stands on (not on a rim), in contact through its stance, and the robot walks on over
-    plate_1 and disc_1 upright."""
-    sets = [*RIM_CASE, "scenario.duration=6.0", "planner.footholds=terrain"]
+    """The rim case above on the defaults (``planner.footholds = terrain``): every foot that lands
+    stands with its sphere (0.028 m) clear of the face of every block beside it and inside the top
+    of the block it stands on (not on a rim), in contact through its stance, and the robot walks on
+    over plate_1 and disc_1 upright."""
+    sets = [*RIM_CASE, "scenario.duration=6.0"]
     s = run_episode(load_config(CONFIG_DIR / "perturbations.toml", sets), keep_log=True)
     assert s["status"] == "timeout" and not s["fell"], s["status"]
     assert s["planner"]["footholds_moved"] > 0  # the case needs the rule

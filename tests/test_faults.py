@@ -155,10 +155,13 @@ def test_values_that_cannot_be_right_name_key_value_and_what_is_allowed(override
 
 
 def test_terrain_footholds_refuse_a_blind_height_rule():
+    """The default terrain rule refuses the blind height rule, naming the key that allows it; with
+    ``planner.footholds = blind`` the same value loads."""
     with pytest.raises(ParameterError) as info:
-        load_config(None, ['planner.footholds="terrain"', 'planner.foothold_height="lowest_stance"'])
-    for w in ("planner.foothold_height", "lowest_stance", "lift_off", "terrain"):
+        load_config(None, ['planner.foothold_height="lowest_stance"'])
+    for w in ("planner.foothold_height", "lowest_stance", "lift_off", "terrain", "blind"):
         assert w in str(info.value), (w, str(info.value))
+    assert load_config(None, ['planner.footholds="blind"', 'planner.foothold_height="lowest_stance"']).planner.foothold_height == "lowest_stance"
 
 
 def test_bad_config_files_are_one_line_errors(tmp_path):

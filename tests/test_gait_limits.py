@@ -1,8 +1,10 @@
-"""The trot's timing against the joint speed limits: the estimate, the fitted timing, the refusal."""
+"""The trot's timing against the joint speed limits (the estimate, the fitted timing, the refusal) and the swing feet's landing at speed."""
 
 import numpy as np
 import pytest
 
+from benchmarks.config import load_config
+from benchmarks.episode import run_episode
 from planners.gait_limits import MAX_SWING_S, MIN_STANCE_S, SPEED_MARGIN, fit_gait, peak_swing_joint_speed, step_length
 from robots import ParameterError, build_scene
 
@@ -46,3 +48,19 @@ def test_a_speed_no_trot_carries_is_refused_naming_the_limit(course):
         fit_gait(robot, q, d, 0.9, 0.15, 0.115, 0.05)
     with pytest.raises(ParameterError, match="at most"):  # without adapting, 0.3 m/s is already too fast
         fit_gait(robot, q, d, 0.3, 0.15, 0.115, 0.08, adapt=False)
+
+
+@pytest.mark.slow
+def test_the_swing_feet_land_on_their_footholds_at_twice_the_speed():
+    """A 2 m walk at 0.3 m/s: with the default swing gains (2500 / 100, critically damped at
+    50 rad/s) each foot comes down within 5 mm of its foothold (median); with the public code's
+    250 / 50, whose slow pole lets a foot fall behind its spline within the swing, it lands several
+    times farther off (wbc/config.py, kp_swing)."""
+    fast = ["scenario.name=walk", "scenario.walk_length=2.0", "planner.speed=0.3", "planner.ramp=1.0",
+            "planner.step_height=0.08"]
+    stiff = run_episode(load_config(None, fast))
+    soft = run_episode(load_config(None, [*fast, "controller.kp_swing=250", "controller.kd_swing=50"]))
+    assert stiff["success"] and soft["success"], (stiff["status"], soft["status"])
+    near, far = stiff["planner"]["touchdown_error_median_m"], soft["planner"]["touchdown_error_median_m"]
+    assert near < 0.005, near
+    assert far > 3.0 * near, (near, far)

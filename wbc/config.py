@@ -73,8 +73,15 @@ class ControllerConfig:
     kd_base: list = field(default_factory=lambda: [30.0, 30.0, 30.0])
     kp_object: list = field(default_factory=lambda: [250.0] * 6)
     kd_object: list = field(default_factory=lambda: [50.0] * 6)
-    kp_swing: float = 250.0
-    kd_swing: float = 50.0
+    kp_swing: float = 2500.0
+    kd_swing: float = 100.0
+    """PD gains of the swing feet's commanded acceleration in (14). The public code's 250 / 50 is
+    overdamped with a slow pole at 5.6 rad/s (a time constant of 0.18 s, longer than a swing): as a
+    cost of weight ``w_swing`` beside the trunk's and the object's, (14) lets the foot fall behind
+    its spline and nothing pulls it back within the swing, so it lands short of its foothold (by
+    1.2 cm median at 0.15 m/s and 2.1 cm at 0.3 m/s on the default course, at most 4.5 cm, the front
+    feet most) and a foothold chosen clear of a block's edge comes down on it. 2500 / 100 is
+    critically damped at 50 rad/s: 0.33 cm median at either speed (results/README.md, swing gains)."""
     kd_stance: float = 30.0
     """Braking gain (1/s) of a foot the schedule holds in stance while it touches nothing (it slid off
     a block's rim, or has not landed yet): its horizontal and upward velocity is braked by a cost
