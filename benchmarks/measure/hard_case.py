@@ -1,6 +1,6 @@
 """One case, several planners: tray tilt and tray-force angle against the friction cone over time.
 
-    waiter hard-case --out results/planners/hard_case --set object.friction=0.2 --set object.mass=1.0 ...
+    waiter hard-case --out results/planners_hard/hard_case --set object.friction=0.2 --set object.mass=1.0 ...
 
 Runs the episode once per planner (``--planners paper,quintic,ocp,paper+mpc``: an object planner,
 ``+mpc`` for the model-predictive CoM planner) and plots, per planner: the
