@@ -110,3 +110,13 @@ def test_rows_made_by_this_code_carry_its_digest(tmp_path, tiny):
     _fake_results(store, tiny.runs())
     df = pd.read_csv(store.dir / "runs.csv")
     assert set(df["code_digest"]) == {code_digest()}
+
+
+def test_the_planners_landing_footholds_and_mpc_figures_are_columns(tiny):
+    spec = tiny.runs()[0]
+    planner = {"touchdown_error_median_m": 0.003, "touchdown_error_max_m": 0.009, "footholds_moved": 54,
+               "footholds_unsafe": 0, "mpc_calls": 10, "stance_s": 0.15}
+    row = summary_row(spec, {"status": "success", "success": True, "planner": planner})
+    for key in ("touchdown_error_median_m", "touchdown_error_max_m", "footholds_moved", "footholds_unsafe", "mpc_calls"):
+        assert row[f"planner.{key}"] == planner[key]
+    assert "planner.stance_s" not in row

@@ -35,6 +35,10 @@ METRIC_COLUMNS = (
 )
 TIMING_COLUMNS = ("wall_time_s", "realtime_factor", "deadline_misses", "setup_s", "planning_s", "peak_rss_mb")
 """Columns that measure this machine, not the physics: they differ between executors and runs."""
+PLANNER_COLUMNS = ("mpc_", "touchdown_error_", "footholds_")
+"""Prefixes of the planner's summary entries that become ``planner.<key>`` columns: the MPC CoM
+planner's calls, failures and solve time per call, the swing feet's landing error, the terrain
+rule's moved and unsafe footholds."""
 RUN_FAILURES = ("error", "crashed", "timeout_wall")
 """Statuses of runs that did not finish (as opposed to runs whose robot failed): retried on request."""
 CODE_PACKAGES = ("robots", "wbc", "planners")
@@ -96,7 +100,7 @@ def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
         for stat, v in stats.items():
             row[f"stage_us.{stage}.{stat}"] = v
     for key, v in summary.get("planner", {}).items():
-        if key.startswith("mpc_"):  # the MPC CoM planner's calls, failures and solve time per call
+        if key.startswith(PLANNER_COLUMNS):
             row[f"planner.{key}"] = v
     row["config_hash"] = spec.run_id
     row["code_digest"] = run_digest(spec)
