@@ -161,7 +161,8 @@ def test_terrain_footholds_refuse_a_blind_height_rule():
         load_config(None, ['planner.foothold_height="lowest_stance"'])
     for w in ("planner.foothold_height", "lowest_stance", "lift_off", "terrain", "blind"):
         assert w in str(info.value), (w, str(info.value))
-    assert load_config(None, ['planner.footholds="blind"', 'planner.foothold_height="lowest_stance"']).planner.foothold_height == "lowest_stance"
+    blind = load_config(None, ['planner.footholds="blind"', 'planner.foothold_height="lowest_stance"'])
+    assert blind.planner.foothold_height == "lowest_stance"
 
 
 def test_bad_config_files_are_one_line_errors(tmp_path):

@@ -1,4 +1,5 @@
-"""The trot's timing against the joint speed limits (the estimate, the fitted timing, the refusal) and the swing feet's landing at speed."""
+"""The trot's timing against the joint speed limits (the estimate, the fitted timing, the refusal)
+and the swing feet's landing at speed."""
 
 import numpy as np
 import pytest
