@@ -98,13 +98,15 @@ def test_the_fallback_gets_the_fused_calls_qp_when_daqp_fails():
 
 @pytest.mark.slow
 def test_a_staged_tick_applies_the_fallbacks_solution():
-    """The staged tick with a main solver that fails on these QPs (CasADi's HiGHS plugin): Clarabel's
-    solution of each tick's QP is the one applied, so the robot stands and holds the object. (The staged tick once overwrote a fallback's solution with the failed solve's
-    missing x: NaN torques from the first fallback on, and the object was lost within 0.1 s.)"""
+    """The staged tick with a main solver that fails on most of these QPs (CasADi's HiGHS plugin:
+    87-90 % of the ticks, by machine): Clarabel's solution of each such tick's QP is the one
+    applied, so the robot stands and holds the object. (The staged tick once overwrote a fallback's
+    solution with the failed solve's missing x: NaN torques from the first fallback on, and the
+    object was lost within 0.1 s.)"""
     s = stand(["controller.solver=casadi:highs"], duration=0.3)
     assert s["controller"]["tick"] == "staged"
     n = len(s.log["t"])
-    assert s["fallback_solves"] > 0.9 * n
+    assert s["fallback_solves"] > 0.5 * n
     assert s["qp_failures"] == 0
     assert np.all(np.isfinite(s.log["tau"]))
     assert s["success"] and s["slip_max_m"] < 1e-3
