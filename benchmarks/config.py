@@ -40,6 +40,13 @@ REMOVED = {
                                 " (controller.joint_limit_horizon, controller.joint_brake_acc)",
 }
 """Keys of earlier versions that have no setting any more, and why."""
+ADDED_SINCE = {
+    ("planner", "footholds"): "blind",
+}
+"""Keys added after the first stored run configs whose default does not do what the code did before
+them, with the value that does: a stored JSON config (``configs/<id>.json``, a run's summary) holds
+every key of its version, so one it lacks takes this value and the run is reproduced; a TOML file
+lists only what it changes and gets today's default."""
 
 
 class ConfigError(WaiterError):
@@ -165,6 +172,9 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
             data = data["config"]
         if not isinstance(data, dict):
             raise ConfigError(f"config file {str(p)!r}: expected a JSON object of sections")
+        for (section, key), value in ADDED_SINCE.items():
+            if isinstance(data.get(section), dict):
+                data[section].setdefault(key, value)
         return data
     try:
         return tomllib.loads(text)

@@ -85,6 +85,21 @@ def test_config_file_and_the_resolved_config_round_trip(tmp_path):
         load_config(bad)
 
 
+def test_a_stored_config_older_than_a_key_gets_the_older_behaviour(tmp_path):
+    """A stored JSON config holds every key of its version: one written before ``planner.footholds``
+    existed (the controller was blind then) loads as ``blind``, also with the blind rule's own height
+    key, which the default terrain rule refuses; a TOML file without the key gets today's default."""
+    old = load_config(None, ["planner.footholds=blind", "planner.foothold_height=lowest_stance"]).to_dict()
+    del old["planner"]["footholds"]
+    js = tmp_path / "old.json"
+    js.write_text(json.dumps(old))
+    cfg = load_config(js)
+    assert (cfg.planner.footholds, cfg.planner.foothold_height) == ("blind", "lowest_stance")
+    toml = tmp_path / "mine.toml"
+    toml.write_text("[object]\nmass = 0.4\n")
+    assert load_config(toml).planner.footholds == "terrain"
+
+
 def _waiter(*args, **kw):
     return subprocess.run([sys.executable, "-m", "benchmarks", *args], capture_output=True, text=True, **kw)
 
