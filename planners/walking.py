@@ -83,7 +83,6 @@ class WalkingPlanner(Planner):
         self.mpc = com_mpc
         self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the last MPC solve
         self._targets = np.zeros((4, 3))  # each foot's foothold of its last swing
-        self._aimed = np.zeros(4, dtype=bool)  # a foot swinging to self._targets, not landed yet
         self.touchdown_errors: list[float] = []
         """Horizontal distance (m) from each landed foot to the foothold its swing aimed at."""
 
@@ -97,7 +96,6 @@ class WalkingPlanner(Planner):
         self.com_z0 = float(estimate.com[2])
         self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
-        self._aimed[:] = False
         self.touchdown_errors.clear()
         if self.terrain is not None:  # the foot frame's height above the ground it stands on
             self.foot_z0 = float(np.median(estimate.feet[:, 2] - self.terrain.map.height(estimate.feet[:, :2])))
@@ -160,7 +158,6 @@ class WalkingPlanner(Planner):
                 target[:2], ground = self.terrain.choose(target[:2])
                 target[2] = ground + self.foot_z0
             self._targets[i] = target
-            self._aimed[i] = True
             self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
         self._swing_key = (pair, start)
 
@@ -228,11 +225,8 @@ class WalkingPlanner(Planner):
             r.foot_pos[landed] = estimate.feet[landed]
             r.foot_vel[landed] = 0.0
             r.foot_acc[landed] = 0.0
-            aimed = landed & self._aimed
-            if aimed.any():
-                miss = estimate.feet[aimed, :2] - self._targets[aimed, :2]
-                self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
-                self._aimed[aimed] = False
+            miss = estimate.feet[landed, :2] - self._targets[landed, :2]  # a foot lands only after a swing
+            self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
         self._stance_prev[:] = contact.stance
         if self.mpc is not None:
             if self._plan is None or t - self._plan[0] >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:

@@ -132,6 +132,8 @@ def test_an_exception_in_a_run_is_its_row():
         ('[campaign]\nseed0 = -5\n', ["seed0", ">= 0"]),
         ('[campaign]\ntimeout_s = nan\n', ["timeout_s", "finite"]),
         ('[campaign]\nname = "../../../x"\n', ["campaign.name", "directory"]),
+        ('[campaign]\nbase = [1]\n', ["campaign.base", "list"]),
+        ('[campaign]\nbase = ["nosuch.toml"]\n', ["nosuch.toml", "does not exist"]),
     ],
 )
 def test_bad_campaign_files_give_clear_errors(tmp_path, text, words):
@@ -141,6 +143,20 @@ def test_bad_campaign_files_give_clear_errors(tmp_path, text, words):
         load_campaign(str(f))
     for w in words:
         assert w in str(info.value), (w, str(info.value))
+
+
+def test_a_campaign_base_of_several_run_configs_applies_them_in_order(tmp_path):
+    """``base = [a, b]``: b's values over a's, the campaign's own [base] over both, and a key only
+    one file sets kept from it (the shipped paper campaign is perturbations.toml + paper_feet.toml)."""
+    (tmp_path / "a.toml").write_text('[object]\nmass = 0.4\nfriction = 0.5\n[planner]\nfootholds = "blind"\n')
+    (tmp_path / "b.toml").write_text('[object]\nmass = 0.2\n[planner]\nfootholds = "terrain"\n')
+    f = tmp_path / "c.toml"
+    f.write_text('[campaign]\nbase = ["a.toml", "b.toml"]\n[base]\nplanner.footholds = "blind"\n')
+    cfg = load_campaign(str(f)).base
+    assert (cfg["object"]["mass"], cfg["object"]["friction"], cfg["planner"]["footholds"]) == (0.2, 0.5, "blind")
+    paper = load_campaign("paper").base
+    assert paper["perturb"]["push_max_n"] == 15.0 and paper["planner"]["footholds"] == "blind"
+    assert (paper["controller"]["kp_swing"], paper["controller"]["kd_swing"]) == (250.0, 50.0)
 
 
 def test_unknown_campaign_name_lists_the_shipped_ones():

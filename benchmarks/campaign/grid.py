@@ -7,7 +7,7 @@ A campaign file::
     name = "paper"
     repetitions = 5          # seeds seed0, seed0 + 1, ... (scenario.seed)
     seed0 = 0
-    base = "run.toml"        # optional run config, relative to this file
+    base = "run.toml"        # optional run config, relative to this file (or a list, applied in order)
     timeout_s = 1800         # wall-clock limit of one run
 
     [base]                   # run-config values shared by every run (same sections as a run config)
@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-from ..config import Config, ConfigError, apply, config_from_dict, load_config
+from ..config import Config, ConfigError, apply, config_from_dict, read_config_file
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 CAMPAIGN_KEYS = {"name", "repetitions", "seed0", "base", "timeout_s", "description"}
@@ -173,9 +173,12 @@ def load_campaign(name_or_path: str, overrides: Iterable[str] = ()) -> Campaign:
     if not NAME_PATTERN.match(name):
         raise ConfigError(f"{path}: campaign.name = {name!r}; expected letters, digits, '_', '.' or '-' (it names a directory)")
     base_cfg = Config()
-    if "base" in head:
-        base_file = (path.parent / head["base"]).resolve()
-        base_cfg = load_config(base_file)
+    files = head.get("base", [])
+    for file_name in [files] if isinstance(files, str) else files:
+        if not isinstance(file_name, str):
+            raise ConfigError(f"{path}: campaign.base = {files!r}; expected a run config file or a list of them")
+        base_file = (path.parent / file_name).resolve()
+        apply(base_cfg, read_config_file(base_file), origin=str(base_file))
     apply(base_cfg, data.get("base", {}), origin=f"{path} [base]")
     for text in overrides:
         apply(base_cfg, parse_override(text), origin=f"--set {text}")
