@@ -183,7 +183,7 @@ def cmd_export_c(args) -> int:
     cfg = load_config(args.config, [*(args.set or []), "controller.codegen=vm", "controller.tick=staged"])
     out = output_dir(args.out, "--out")
     obj = cfg.object_spec()
-    ctrl = WholeBodyController(Robot(object_side=obj.side), cfg.controller, obj)
+    ctrl = WholeBodyController(Robot(object_side=obj.side, description=cfg.robot.load()), cfg.controller, obj)
     files = export_c(ctrl, out)
     for kind, path in files.items():
         print(f"{kind}: {path}")
@@ -223,6 +223,39 @@ def _print_summary(s: dict) -> None:
     print(f"tick us: median {t['median']:.0f}  p99 {t['p99']:.0f}  max {t['max']:.0f}   solve us: median {v['median']:.0f}  p99 {v['p99']:.0f}")
 
 
+def cmd_robot(args) -> int:
+    """``waiter robot list | check DESC | import SOURCE``."""
+    from robots.check import check_robot
+    from robots.description import find_description, load_description, shipped_robots
+
+    if args.action == "list":
+        for name, path in shipped_robots().items():
+            d = load_description(path)
+            print(f"{name}\t{d.model.name}\t{d.license}")
+        return EXIT_OK
+    if not args.target:
+        raise WaiterError(f"waiter robot {args.action}: name a description file or a shipped robot ({', '.join(shipped_robots())})")
+    if args.action == "check":
+        desc, problems = check_robot(args.target)
+        for p in problems:
+            print(f"problem: {p}")
+        if not problems:
+            from robots import Robot
+
+            r = Robot(description=desc)
+            print(f"ok: {desc.name}: {r.mass:.3f} kg, {r.nj} joints ({len(desc.leg_joints)} legs, {len(desc.arm.joints)} arm), "
+                  f"feet {', '.join(desc.foot_frames)}, tray {desc.tray.site}; the course's lintel at {desc.lintel_height:.3f} m")
+        return EXIT_OK if not problems else EXIT_FAILED
+    from robots.urdf_import import import_description
+
+    target = Path(args.target)
+    desc = load_description(target) if target.suffix == ".toml" else find_description(args.target)
+    out = output_dir(args.out, "--out")
+    path = import_description(desc, out / desc.model.name if out is not None else None)
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
 EXAMPLES = {
     "run": ["waiter run", "waiter run --set controller.cone=exact --set controller.solver=clarabel --json out.json --log out.npz",
             "waiter run runs/paper/configs/<id>.json        # reproduce a campaign run", "waiter run out.json   # a run's --json summary"],
@@ -233,6 +266,8 @@ EXAMPLES = {
     "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
     "plot": ["waiter plot results/paper"],
     "export-c": ["waiter export-c --out build/wbc_c"],
+    "robot": ["waiter robot list", "waiter robot check b1_z1", "waiter robot check my_robot.toml",
+              "waiter robot import robots/models/b1_z1.toml --out build/models   # URDF -> MJCF from its [import] table"],
 }
 
 
@@ -304,6 +339,11 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--out", required=True, metavar="DIR", help="directory for the .c/.h files, layout and calling note")
     e.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a config key (repeatable)")
     e.set_defaults(func=cmd_export_c)
+    rb = add("robot", "robot descriptions: list the shipped robots, check a description, import a URDF into MJCF")
+    rb.add_argument("action", choices=("list", "check", "import"))
+    rb.add_argument("target", nargs="?", help="a description file (robot.toml) or a shipped robot's name")
+    rb.add_argument("--out", metavar="DIR", help="import: write the MJCF into DIR (default: the description's model path)")
+    rb.set_defaults(func=cmd_robot)
     for name, (_, help_) in TOOLS.items():
         t = sub.add_parser(name, help=help_, description=f"{help_}; `waiter {name} --help` lists its options", add_help=False)
         t.add_argument("rest", nargs=argparse.REMAINDER)

@@ -24,7 +24,7 @@ from planners.config import PlannerConfig
 from robots.errors import ParameterError, WaiterError
 from wbc.config import ControllerConfig
 
-from .episode.config import ObjectConfig, ScenarioConfig, SimConfig
+from .episode.config import ObjectConfig, RobotConfig, ScenarioConfig, SimConfig
 from .episode.perturb import PerturbConfig
 
 MOVED = {
@@ -49,6 +49,10 @@ every key of its version, so one it lacks takes this value and the run is reprod
 lists only what it changes and gets today's default."""
 
 
+DIGEST_OMITS_AT_DEFAULT = ("robot",)
+"""Sections whose default value is not part of a run's id (the robot: every run before it was DogBot's)."""
+
+
 class ConfigError(WaiterError):
     """A configuration file, key or value is invalid."""
 
@@ -56,6 +60,7 @@ class ConfigError(WaiterError):
 @dataclass
 class Config:
     scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
     object: ObjectConfig = field(default_factory=ObjectConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
@@ -66,14 +71,20 @@ class Config:
         return dataclasses.asdict(self)
 
     def digest(self) -> str:
-        """A short hash of the resolved config (for campaign tables and caches)."""
-        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+        """A short hash of the resolved config (for campaign tables and caches). A section added
+        since the first stored campaigns (:data:`DIGEST_OMITS_AT_DEFAULT`) is left out while it holds
+        its default, so a stored run keeps its id."""
+        d = self.to_dict()
+        for sec in DIGEST_OMITS_AT_DEFAULT:
+            if d.get(sec) == dataclasses.asdict(type(getattr(self, sec))()):
+                del d[sec]
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
 
     def object_spec(self):
         return self.object.spec()
 
     def validate(self) -> "Config":
-        for section in (self.scenario, self.object, self.sim, self.planner, self.perturb, self.controller):
+        for section in (self.scenario, self.robot, self.object, self.sim, self.planner, self.perturb, self.controller):
             section.validate()
         steps = self.sim.timestep * self.controller.rate_hz
         if abs(round(1.0 / steps) - 1.0 / steps) > 1e-9:

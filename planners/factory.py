@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 
 from robots.scenes import Scene
+from wbc.gains import gain_scale
 
 from .base import Planner, StandPlanner
 from .com_mpc import ComMPC
@@ -17,6 +18,8 @@ from .object_path import plan_object_path
 from .terrain import HeightMap, TerrainFootholds
 from .walking import WalkingPlanner
 
+PEAK_NORMAL_FORCE = 250.0
+"""The scheduler's peak normal force per foot (N) on DogBot; scaled by the robot's mass (wbc.gains)."""
 SETTLE_S = 2.0
 """Seconds a walking episode goes on after the planned motion ends (the object comes to rest)."""
 
@@ -42,7 +45,8 @@ def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.n
     direction = np.subtract(course.object_goal, course.object_start)
     timing = fit_gait(scene.robot, scene.q_start, direction, cfg.speed, cfg.stance_time, cfg.swing_time, cfg.step_height,
                       adapt=cfg.adapt_gait)
-    gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay)
+    gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay,
+                         f_peak=PEAK_NORMAL_FORCE * gain_scale(scene.robot).mass)
     mpc = ComMPC(scene.robot.mass, o.mass, cfg.mpc_options()) if cfg.com == "mpc" else None
     terrain = TerrainFootholds(HeightMap(course.blocks), cfg.foothold_margin, cfg.foothold_top_margin, cfg.foothold_reach) if cfg.footholds == "terrain" else None
     planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,

@@ -21,7 +21,8 @@ import numpy as np
 
 from wbc.references import DEFAULT_MIN_NORMAL_FORCE, ContactState
 
-PAIRS = ((0, 3), (1, 2))  # (fl, br), (fr, bl) in the order fl, fr, bl, br
+PAIRS = ((0, 3), (1, 2))
+"""The diagonal pairs in the description's leg order (front-left, front-right, back-left, back-right)."""
 
 
 class TrotScheduler:
@@ -123,5 +124,5 @@ class TrotScheduler:
                     hi[i] = min(hi[i], f_min + f_span * unload)
         c = self.contact
         c.stance[:] = stance
-        c.vector[4:12] = lo + hi
+        c.force_bounds[:] = lo + hi
         return c

@@ -25,7 +25,6 @@ import numpy as np
 import pinocchio as pin
 
 from robots import Robot
-from robots.robot import FOOT_FRAMES
 from robots.errors import ParameterError
 
 from .swing import swing_trajectory
@@ -65,7 +64,7 @@ def peak_swing_joint_speed(robot: Robot, q: np.ndarray, direction: np.ndarray, s
     _, v_foot, _ = swing_trajectory(-0.5 * L * u, 0.5 * L * u, step_height, swing_s, ts)
     v_rel = v_foot - speed * u
     peak = 0.0
-    for leg, frame in enumerate(FOOT_FRAMES):
+    for leg, frame in enumerate(robot.foot_frames):
         J = pin.getFrameJacobian(m, d, robot.frame_ids[frame], pin.LOCAL_WORLD_ALIGNED)[:3, 6:]
         cols = np.flatnonzero(robot.leg_of_joint == leg)
         qd = np.linalg.solve(J[:, cols], v_rel.T)

@@ -6,7 +6,7 @@ import numpy as np
 
 from robots.state import matrix_to_quat_wxyz, quat_wxyz_to_matrix
 from wbc.estimate import StateEstimate
-from wbc.references import ContactState, References
+from wbc.references import REFERENCES, TIME_ONLY, ContactState, References
 
 from .base import Planner
 from .com_mpc import ComMPC
@@ -15,10 +15,9 @@ from .object_path import ObjectTrajectory
 from .swing import swing_trajectory
 from .terrain import TerrainFootholds
 
-TABLE_COLUMNS = 38
-"""The leading entries of :attr:`References.vector` that depend on time only: CoM (position,
-velocity, acceleration), base orientation and rates, object {B} (position, velocity,
-acceleration, orientation, rates)."""
+TABLE_COLUMNS = TIME_ONLY.stop
+"""The leading entries of :attr:`References.vector` that depend on time only
+(:data:`wbc.references.TIME_ONLY`: CoM, base orientation and rates, object {B})."""
 
 
 class WalkingPlanner(Planner):
@@ -111,14 +110,18 @@ class WalkingPlanner(Planner):
         """Rows of the time-only references (:data:`TABLE_COLUMNS` wide) at the times ``ts``."""
         P, V, A = self.traj.sample_at(ts)
         tab = np.zeros((ts.size, TABLE_COLUMNS))
-        tab[:, 0:3], tab[:, 3:6], tab[:, 6:9] = self.com_reference(P, V, A)
-        tab[:, 9:13] = self.refs.base_quat
-        tab[:, 19:22], tab[:, 22:25], tab[:, 25:28] = P, V, A
-        tab[:, 28:32] = self.refs.obj_quat
+        com = REFERENCES.columns(tab, "com_ref")
+        com[:, 0], com[:, 1], com[:, 2] = self.com_reference(P, V, A)
+        tab[:, REFERENCES.slice("base_quat_ref")] = self.refs.base_quat
+        obj = REFERENCES.columns(tab, "obj_ref")
+        obj[:, 0], obj[:, 1], obj[:, 2] = P, V, A
+        quat = REFERENCES.slice("obj_quat_ref")
+        tab[:, quat] = self.refs.obj_quat
         if self.traj.tilts:
             R, W, WD = self.traj.tilt_at(ts)
-            tab[:, 28:32] = [matrix_to_quat_wxyz(Rk @ self.R_obj0) for Rk in R]
-            tab[:, 32:35], tab[:, 35:38] = W, WD
+            tab[:, quat] = [matrix_to_quat_wxyz(Rk @ self.R_obj0) for Rk in R]
+            w = REFERENCES.columns(tab, "obj_w_ref")
+            w[:, 0], w[:, 1] = W, WD
         return tab
 
     def com_reference(self, P: np.ndarray, V: np.ndarray, A: np.ndarray):
@@ -183,11 +186,13 @@ class WalkingPlanner(Planner):
                 feet[landed, i] = self._targets[i, :2]
             else:  # a later swing, predicted at the reference CoM of its mid-stance (predicted from
                 # the last plan instead, the default course slips more: results/README.md, planners)
-                com = self._rows(np.array([land + self.gait.stance_s / 2.0]))[0, 0:2]
+                com = REFERENCES.columns(self._rows(np.array([land + self.gait.stance_s / 2.0])), "com_ref")[0, 0, :2]
                 feet[landed, i] = com + self.nominal[i, :2]
-        obj = np.column_stack([now[:, 19:21], now[:, 21] - ground])
-        plan = self.mpc.solve(estimate.com[:2], estimate.com_vel[:2], ends[:, 0:2], ends[:, 3:5], now[:, 6:8],
-                              now[:, 2] - ground, obj, now[:, 25:28], feet, stance)
+        com_now, com_end = REFERENCES.columns(now, "com_ref"), REFERENCES.columns(ends, "com_ref")
+        obj_now = REFERENCES.columns(now, "obj_ref")
+        obj = np.column_stack([obj_now[:, 0, :2], obj_now[:, 0, 2] - ground])
+        plan = self.mpc.solve(estimate.com[:2], estimate.com_vel[:2], com_end[:, 0, :2], com_end[:, 1, :2], com_now[:, 2, :2],
+                              com_now[:, 0, 2] - ground, obj, obj_now[:, 2], feet, stance)
         if plan is not None:
             self._plan = (t, *plan)
 

@@ -68,6 +68,33 @@ PAPER_BLOCKS = (
 )
 
 
+LINTEL_THICKNESS = 0.1
+"""The paper's lintel spans 0.65 to 0.75 m: a wall for a higher gap is at least this much higher."""
+GOAL_OFFSET = (0.0, OBJECT_GOAL[1] - OBJECT_START[1], 0.0)
+"""p_f - p_i: the object travels 3.4 m along -y."""
+
+
 def paper_course(lintel_height: float = 0.65) -> Course:
     """The paper's course: the five blocks and the wall with a 1 m x ``lintel_height`` gap."""
     return Course(blocks=PAPER_BLOCKS, wall=Wall(gap_height=lintel_height))
+
+
+def course_for(object_start: tuple[float, float, float], lintel_height: float | None = None, *,
+               obstacles: bool = True) -> Course:
+    """The course laid for a robot whose object starts at ``object_start`` (its description's
+    ``start.object``): the paper's blocks where the paper puts them (their heights are a fraction of
+    any of the shipped robots' legs), the wall with its gap ``lintel_height`` high (default: the
+    object's start height less the paper's dip of 0.15 m, rounded to the micrometre: the paper's
+    0.65 m for DogBot's 0.80 m; the wall at least a lintel of 0.1 m higher), and the goal 3.4 m further along -y at the start's height.
+    ``obstacles = False``: the same start and goal on flat ground (the ``walk`` and ``stand`` scenes)."""
+    from .description import TRAY_CLEARANCE_DIP
+
+    start = tuple(float(x) for x in object_start)
+    goal = tuple(a + b for a, b in zip(start, GOAL_OFFSET))
+    if start == OBJECT_START:
+        goal = OBJECT_GOAL
+    if not obstacles:
+        return Course(object_start=start, object_goal=goal)
+    h = round(start[2] - TRAY_CLEARANCE_DIP, 6) if lintel_height is None else float(lintel_height)
+    wall = Wall(gap_height=h, height=max(Wall.height, round(h + LINTEL_THICKNESS, 6)))
+    return Course(blocks=PAPER_BLOCKS, wall=wall, object_start=start, object_goal=goal)

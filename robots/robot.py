@@ -3,34 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pinocchio as pin
 
+from .description import RobotDescription, find_description
 from .errors import UnknownNameError, require_positive
 from .state import StateMap
 
-MODEL_DIR = Path(__file__).resolve().parent / "models"
-ROBOTS = {"dogbot_arm": MODEL_DIR / "dogbot_arm.xml"}
-"""Known robot models by name (DogBot V4 by React Robotics, CC-BY 4.0, with the paper's arm)."""
-
-LEGS = ("fl", "fr", "bl", "br")
-"""Leg order used everywhere (front-left, front-right, back-left, back-right; front is +y)."""
-LEG_JOINTS = tuple(f"{leg}_{j}" for leg in LEGS for j in ("roll", "pitch", "knee"))
-ARM_JOINTS = (
-    "shoulder_adduction",
-    "shoulder_flexion",
-    "humerus_rotation",
-    "elbow_flexion",
-    "wrist_rotation",
-    "wrist_flexion",
-)
-FOOT_FRAMES = tuple(f"{leg}_foot" for leg in LEGS)
-TRAY_FRAME = "tray_top"
 OBJECT_FRAME = "object_com"
-ROOT_JOINT = "root"
+"""The frame {B} this project adds to every robot model: the CoM of the object resting on the tray."""
 
 
 @dataclass(frozen=True)
@@ -44,11 +26,16 @@ class RobotLimits:
 
 
 class Robot:
-    """DogBot V4 + arm + tray, loaded once from the MJCF into MuJoCo and Pinocchio.
+    """A legged manipulator with a tray, built from its :class:`~robots.description.RobotDescription`
+    and loaded once from its MJCF into MuJoCo and Pinocchio (the one model file both read).
 
-    Attributes: ``mj_model`` (robot-only MuJoCo model), ``model``/``data`` (Pinocchio, free-flyer
-    root named ``root``), ``joint_names`` (actuated joints in Pinocchio's order), ``limits``,
-    ``frame_ids`` (feet, tray top and ``object_com``), ``mass`` (total robot mass, kg).
+    ``Robot()`` is the paper's DogBot V4 + arm; ``Robot("b1_z1")`` a shipped robot by name;
+    ``Robot(description=load_description(path))`` one's own.
+
+    Attributes: ``description``, ``mj_model`` (robot-only MuJoCo model), ``model``/``data``
+    (Pinocchio, the free joint first), ``joint_names`` (actuated joints in Pinocchio's order),
+    ``limits``, ``frame_ids`` (feet, tray contact frame and ``object_com``), ``foot_frames``,
+    ``tray_frame``, ``mass`` (total robot mass, kg).
 
     The model is complete once built: ``object_com`` is the frame {B} at the CoM of a cube of side
     ``object_side`` resting centred on the tray (the tray contact frame shifted by side / 2 along its
@@ -57,25 +44,29 @@ class Robot:
     the model afterwards.
     """
 
-    def __init__(self, name: str = "dogbot_arm", object_side: float = 0.08) -> None:
-        if name not in ROBOTS:
-            raise UnknownNameError("robot", name, sorted(ROBOTS))
-        self.name = name
+    def __init__(self, name: str = "dogbot_arm", object_side: float = 0.08, *,
+                 description: RobotDescription | None = None) -> None:
+        self.description = desc = description or find_description(name)
+        self.name = desc.name
         self.object_side = require_positive("object.side", object_side)
-        self.mjcf_path = ROBOTS[name]
+        self.mjcf_path = desc.model
         self.mj_model = mujoco.MjModel.from_xml_path(str(self.mjcf_path))
         self.model = pin.buildModelFromMJCF(str(self.mjcf_path))
-        if self.model.names[1] != ROOT_JOINT or self.model.joints[1].shortname() != "JointModelFreeFlyer":
-            raise RuntimeError(f"{self.mjcf_path}: the first joint must be the free joint {ROOT_JOINT!r}")
+        if self.model.names[1] != desc.root_joint or self.model.joints[1].shortname() != "JointModelFreeFlyer":
+            raise RuntimeError(f"{self.mjcf_path}: the first joint must be the free joint {desc.root_joint!r}")
         self.joint_names = tuple(self.model.names[i] for i in range(2, self.model.njoints))
         self.nv = self.model.nv
         self.nq = self.model.nq
         self.nj = self.nv - 6
-        self.leg_joint_index = np.array([self.joint_names.index(j) for j in LEG_JOINTS])
-        self.leg_of_joint = np.array([LEGS.index(j.split("_")[0]) if j in LEG_JOINTS else -1 for j in self.joint_names])
-        """Per actuated joint (Pinocchio's order), the index of its leg in LEGS, -1 for the arm."""
-        self.arm_joint_index = np.array([self.joint_names.index(j) for j in ARM_JOINTS])
-        self.frame_ids = {f: self._frame_id(f) for f in FOOT_FRAMES + (TRAY_FRAME,)}
+        self.leg_names = desc.leg_names
+        self.foot_frames = desc.foot_frames
+        self.tray_frame = desc.tray.site
+        self.leg_joint_index = np.array([self._joint_index(j) for j in desc.leg_joints])
+        leg_of = {j: i for i, leg in enumerate(desc.legs) for j in leg.joints}
+        self.leg_of_joint = np.array([leg_of.get(j, -1) for j in self.joint_names])
+        """Per actuated joint (Pinocchio's order), the index of its leg in the description, -1 for the arm."""
+        self.arm_joint_index = np.array([self._joint_index(j) for j in desc.arm.joints])
+        self.frame_ids = {f: self._frame_id(f) for f in self.foot_frames + (self.tray_frame,)}
         self.limits = self._read_limits()
         self.model.lowerPositionLimit[7:] = self.limits.lower
         self.model.upperPositionLimit[7:] = self.limits.upper
@@ -86,6 +77,11 @@ class Robot:
         self.mass = float(pin.computeTotalMass(self.model))
         self.dof_parent = self._dof_parents()
         """Per velocity dof, its parent dof in the kinematic tree (-1 for the root): parent < child."""
+
+    def _joint_index(self, name: str) -> int:
+        if name not in self.joint_names:
+            raise UnknownNameError(f"joint of {self.description.source or self.name}", name, self.joint_names)
+        return self.joint_names.index(name)
 
     def _dof_parents(self) -> np.ndarray:
         m = self.model
@@ -141,16 +137,17 @@ class Robot:
         return RobotLimits(lo, hi, vel, eff)
 
     def _add_object_frame(self, side: float) -> int:
-        tray = self.model.frames[self.frame_ids[TRAY_FRAME]]
+        tray = self.model.frames[self.frame_ids[self.tray_frame]]
         placement = tray.placement * pin.SE3(np.eye(3), np.array([0.0, 0.0, side / 2.0]))
-        frame = pin.Frame(OBJECT_FRAME, tray.parentJoint, self.frame_ids[TRAY_FRAME], placement, pin.FrameType.OP_FRAME)
+        frame = pin.Frame(OBJECT_FRAME, tray.parentJoint, self.frame_ids[self.tray_frame], placement, pin.FrameType.OP_FRAME)
         return int(self.model.addFrame(frame))
 
     def state_map(self, mj_model: mujoco.MjModel) -> StateMap:
         """Index maps from a MuJoCo model containing this robot (e.g. a scene) to Pinocchio's order."""
-        root = mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, ROOT_JOINT)
+        root_joint = self.description.root_joint
+        root = mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, root_joint)
         if root < 0:
-            raise UnknownNameError("joint", ROOT_JOINT, [mj_model.joint(i).name for i in range(mj_model.njnt)])
+            raise UnknownNameError("joint", root_joint, [mj_model.joint(i).name for i in range(mj_model.njnt)])
         qpos_idx = list(range(mj_model.jnt_qposadr[root], mj_model.jnt_qposadr[root] + 7))
         qvel_idx = list(range(mj_model.jnt_dofadr[root], mj_model.jnt_dofadr[root] + 6))
         ctrl_idx = []

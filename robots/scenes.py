@@ -10,15 +10,16 @@ impratio 10, 1 ms time step.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from .course import Course, paper_course
+from .course import Course, course_for
 from .errors import UnknownNameError, WaiterError, require_positive
 from .object import ObjectSpec
-from .robot import LEGS, Robot
+from .robot import Robot
 from .start import start_configuration
 
 SCENES = ("stand", "walk", "course")
@@ -57,7 +58,7 @@ class Scene:
     wall_geoms: np.ndarray
     block_geoms: dict[str, int]
     tray_site: int
-    """The tray contact frame ``tray_top``."""
+    """The tray contact frame (the description's ``tray.site``)."""
     trunk_body: int
     base_qpos: int
     """Address of the robot's free joint in qpos (position, then the wxyz quaternion)."""
@@ -93,7 +94,7 @@ def build_scene(
     *,
     ground_friction: float = 1.0,
     timestep: float = 0.001,
-    lintel_height: float = 0.65,
+    lintel_height: float | None = None,
     freeze_robot: bool = False,
     robot: Robot | None = None,
     walk_length: float = 0.0,
@@ -103,7 +104,8 @@ def build_scene(
     ``walk_length`` (m, ``walk`` only): how far the object travels along -y; 0 keeps the course's
     start-to-goal distance.
     ``freeze_robot`` welds every robot body in its start pose (no joints, no actuators): a static
-    tray for tests of the contact model. ``lintel_height`` changes the course's gap height.
+    tray for tests of the contact model. ``lintel_height`` changes the course's gap height (default:
+    the robot's, :func:`robots.course.course_for`). ``robot``: any robot (default: DogBot + arm).
     """
     if name not in SCENES:
         raise UnknownNameError("scene", name, SCENES)
@@ -114,12 +116,21 @@ def build_scene(
     if abs(robot.object_side - obj.side) > 1e-12:
         raise WaiterError(f"the robot model was built for an object of side {robot.object_side} m, the scene's object has "
                           f"side {obj.side} m: build Robot(object_side={obj.side})")
-    course = paper_course(lintel_height) if name == "course" else Course()
+    desc = robot.description
+    course = course_for(desc.start.object, lintel_height, obstacles=name == "course")
     goal = course.object_goal
     if name == "walk" and walk_length > 0:
         goal = (course.object_start[0], course.object_start[1] - walk_length, course.object_start[2])
-    course = Course(course.blocks, course.wall, ground_friction, course.object_start, goal)
+    course = dataclasses.replace(course, ground_friction=ground_friction, object_goal=goal)
     q0 = start_configuration(robot, course.object_start)
+    if course.wall is not None:
+        from .check import highest_part_above_object
+
+        high = highest_part_above_object(robot, q0, obj.side)
+        if high is not None:
+            raise WaiterError(f"robot {robot.name!r} cannot pass the course's lintel: its {high[0]!r} stands at {high[1]:.3f} m, "
+                              f"above the object's top ({high[2]:.3f} m), and the lintel is laid {course.wall.gap_height:.3f} m "
+                              "high from the object's start height; the walk scenario has no wall")
 
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     spec.modelname = f"{robot.name}_{name}"
@@ -134,13 +145,13 @@ def build_scene(
     _add_world(spec, course)
     _add_object(spec, obj)
     pair = spec.add_pair()
-    pair.geomname1, pair.geomname2 = "tray", OBJECT_BODY
+    pair.geomname1, pair.geomname2 = desc.tray.geom, OBJECT_BODY
     pair.condim = 3
     pair.friction = [obj.friction, obj.friction, 0.005, 0.0001, 0.0001]
     pair.solref = [max(TRAY_CONTACT_TIMECONST, 2.0 * timestep), 1.0]
     excl = spec.add_exclude()
-    excl.bodyname1, excl.bodyname2 = "tray", OBJECT_BODY
-    _add_contact_sensors(spec, course)
+    excl.bodyname1, excl.bodyname2 = desc.tray.body, OBJECT_BODY
+    _add_contact_sensors(spec, course, robot)
     model = spec.compile()
     data = mujoco.MjData(model)
 
@@ -158,15 +169,15 @@ def build_scene(
         object_qpos=int(model.jnt_qposadr[oj]),
         object_qvel=int(model.jnt_dofadr[oj]),
         object_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, OBJECT_BODY),
-        tray_geom=gid("tray"),
+        tray_geom=gid(desc.tray.geom),
         object_geom=gid(OBJECT_BODY),
-        foot_geoms=np.array([gid(f"{leg}_foot") for leg in LEGS]),
+        foot_geoms=np.array([gid(g) for g in desc.foot_geoms]),
         wall_geoms=np.array(wall, dtype=int),
         block_geoms={b.name: gid(b.name) for b in course.blocks},
-        tray_site=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tray_top"),
-        trunk_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk"),
-        base_qpos=int(model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "root")]),
-        touch_sensors=_sensor_span(model, [f"touch_{leg}" for leg in LEGS]),
+        tray_site=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, desc.tray.site),
+        trunk_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, desc.trunk),
+        base_qpos=int(model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, desc.root_joint)]),
+        touch_sensors=_sensor_span(model, [f"touch_{leg}" for leg in desc.leg_names]),
         wall_sensors=_sensor_span(model, [f"touch_wall_{k}" for k in range(3)] if course.wall is not None else []),
         tray_sensor=_sensor_span(model, ["tray_contact"]),
     )
@@ -182,22 +193,22 @@ TRAY_CONTACT_SLOTS = 8
 position, normal from the object to the tray, first tangent)."""
 
 
-def _add_contact_sensors(spec: mujoco.MjSpec, course: Course) -> None:
+def _add_contact_sensors(spec: mujoco.MjSpec, course: Course, robot: Robot) -> None:
     """MuJoCo contact sensors: per foot, its contacts with the world's geoms (floor, blocks) and their
     normals, and per wall part whether anything touches it (both evaluated with the collision
     detection, in mj_step1); the tray/object contacts with their forces (after the constraint solve)."""
     F = mujoco.mjtConDataField
-    for leg in LEGS:
+    for leg in robot.description.legs:
         s = spec.add_sensor()
-        s.name, s.type = f"touch_{leg}", mujoco.mjtSensor.mjSENS_CONTACT
-        s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_foot"
+        s.name, s.type = f"touch_{leg.name}", mujoco.mjtSensor.mjSENS_CONTACT
+        s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, leg.foot_geom
         s.reftype, s.refname = mujoco.mjtObj.mjOBJ_BODY, "world"
         s.intprm[0] = (1 << int(F.mjCONDATA_FOUND)) | (1 << int(F.mjCONDATA_NORMAL))
         s.intprm[1], s.intprm[2] = 0, CONTACT_SLOTS
     s = spec.add_sensor()  # evaluated after the constraint solve: the forces of the step just taken
     s.name, s.type = "tray_contact", mujoco.mjtSensor.mjSENS_CONTACT
     s.objtype, s.objname = mujoco.mjtObj.mjOBJ_GEOM, OBJECT_BODY
-    s.reftype, s.refname = mujoco.mjtObj.mjOBJ_GEOM, "tray"
+    s.reftype, s.refname = mujoco.mjtObj.mjOBJ_GEOM, robot.description.tray.geom
     s.intprm[0] = sum(1 << int(f) for f in (F.mjCONDATA_FOUND, F.mjCONDATA_FORCE, F.mjCONDATA_POS, F.mjCONDATA_NORMAL,
                                              F.mjCONDATA_TANGENT))
     s.intprm[1], s.intprm[2] = 0, TRAY_CONTACT_SLOTS

@@ -5,7 +5,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robots import FOOT_FRAMES, TRAY_FRAME, Robot
+from robots import Robot, shipped_robots
 
 TOL = 1e-8
 
@@ -19,11 +19,17 @@ def random_state(robot: Robot, rng: np.random.Generator):
     return q, v
 
 
+@pytest.fixture(scope="module", params=sorted(shipped_robots()))
+def any_robot(request):
+    """Every shipped robot: the single-model rule holds for each."""
+    return Robot(request.param)
+
+
 @pytest.fixture(scope="module")
-def states(robot):
+def states(any_robot):
     pin.seed(7)
     rng = np.random.default_rng(7)
-    return [random_state(robot, rng) for _ in range(6)]
+    return [random_state(any_robot, rng) for _ in range(6)]
 
 
 def mujoco_terms(robot: Robot, q, v):
@@ -45,7 +51,9 @@ def test_total_mass(robot):
     assert robot.mass == pytest.approx(25.26, abs=1e-9)  # 21.26 quadruped + 3 arm + 1 tray
 
 
-def test_mass_matrix_and_nonlinear_effects(robot, states):
+def test_mass_matrix_and_nonlinear_effects(any_robot, states):
+    robot = any_robot
+    assert robot.mass == pytest.approx(float(np.sum(robot.mj_model.body_mass)), abs=1e-9)
     for q, v in states:
         m, d, smap, M_mj, h_mj = mujoco_terms(robot, q, v)
         T = smap.velocity_transform(d.qpos)
@@ -59,13 +67,14 @@ def test_mass_matrix_and_nonlinear_effects(robot, states):
         assert np.max(np.abs(h_pin - T.T @ (h_mj + M_mj @ Tdot_v))) < TOL
 
 
-def test_frame_jacobians(robot, states):
+def test_frame_jacobians(any_robot, states):
+    robot = any_robot
     for q, v in states:
         m, d, smap, _, _ = mujoco_terms(robot, q, v)
         T = smap.velocity_transform(d.qpos)
         pin.computeJointJacobians(robot.model, robot.data, q)
         pin.updateFramePlacements(robot.model, robot.data)
-        for frame in FOOT_FRAMES + (TRAY_FRAME,):
+        for frame in robot.foot_frames + (robot.tray_frame,):
             sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame)
             jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
             mujoco.mj_jacSite(m, d, jacp, jacr, sid)
@@ -75,7 +84,8 @@ def test_frame_jacobians(robot, states):
             assert np.max(np.abs(robot.data.oMf[robot.frame_ids[frame]].translation - d.site_xpos[sid])) < TOL
 
 
-def test_state_conversion_round_trip(robot, states):
+def test_state_conversion_round_trip(any_robot, states):
+    robot = any_robot
     m = robot.mj_model
     smap = robot.state_map(m)
     qpos, qvel = np.zeros(m.nq), np.zeros(m.nv)

@@ -119,7 +119,7 @@ def test_invalid_object(kwargs, name):
 def test_unknown_names():
     with pytest.raises(UnknownNameError, match="scene 'moon'.*'course'"):
         build_scene("moon")
-    with pytest.raises(UnknownNameError, match="robot 'spot'.*'dogbot_arm'"):
+    with pytest.raises(UnknownNameError, match="robot.name 'spot'.*'anymal_kinova', 'b1_z1', 'dogbot_arm'"):
         Robot("spot")
     with pytest.raises(ParameterError, match="ground_friction"):
         build_scene("stand", ground_friction=-1)

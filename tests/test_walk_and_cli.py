@@ -32,8 +32,12 @@ def test_short_walk_holds_the_object():
 def test_config_errors_name_key_value_and_allowed():
     with pytest.raises(ConfigError, match="unknown key controller.solverr.*solver"):
         load_config(None, ["controller.solverr=daqp"])
-    with pytest.raises(ConfigError, match=r"unknown section \[robot\]"):
+    with pytest.raises(ConfigError, match=r"unknown section \[robots\]"):
+        load_config(None, ["robots.mass=3"])
+    with pytest.raises(ConfigError, match="unknown key robot.mass; allowed in \\[robot\\]: name, description"):
         load_config(None, ["robot.mass=3"])
+    with pytest.raises(ValueError, match="unknown robot.name 'spot'; allowed: 'anymal_kinova', 'b1_z1', 'dogbot_arm'"):
+        load_config(None, ["robot.name=spot"])
     with pytest.raises(ConfigError, match="object.mass = 'heavy' has the wrong type: expected float"):
         load_config(None, ["object.mass=heavy"])
     with pytest.raises(ValueError, match="object.friction = -0.5"):

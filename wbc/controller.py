@@ -29,10 +29,11 @@ from .codegen import BufferedFunction, daqp_link, resolve_mode
 from .cones import columns_per_contact
 from .config import ControllerConfig
 from .estimate import StateEstimate
+from .gains import gain_scale
 from .observer import MomentumObserver
 from .params import Params
 from .qp_builder import QPBuilder, VariableLayout
-from .references import CONTACT_BLOCKS, REFERENCE_BLOCKS, ContactState, References
+from .references import CONTACTS, REFERENCES, ContactState, References
 from .robot_terms import TermVector, make_robot_terms
 from .solvers import QPData, Solution, SolverAdapter, make_solver
 from .solvers.casadi_conic import conic_options
@@ -108,6 +109,7 @@ class WholeBodyController:
         self.robot = robot
         self.dt = 1.0 / cfg.rate_hz
         exact = cfg.cone == "exact"
+        self.gain_scale = gain_scale(robot)
         self.terms = terms if terms is not None else make_robot_terms(robot, cfg.terms, cfg.codegen)
         self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=columns_per_contact(cfg.cone, cfg.cone_edges))
         builder = QPBuilder(self.layout)
@@ -121,7 +123,7 @@ class WholeBodyController:
             TorqueLimits(robot.limits.effort),
             FootContacts(cfg.kp_swing, cfg.kd_swing, cfg.w_swing, cfg.kd_stance),
             self.cones,
-            CentroidalWrench(robot.mass, cfg.kp_com + cfg.kp_base, cfg.kd_com + cfg.kd_base, cfg.q_com),
+            CentroidalWrench(robot.mass, self._scaled(cfg.kp_com, cfg.kp_base), self._scaled(cfg.kd_com, cfg.kd_base), cfg.q_com),
             ObjectTask(cfg.object_task, self.obj.mass, self.obj.inertia, cfg.kp_object, cfg.kd_object,
                        cfg.q_object if cfg.object_task != "consistent" else cfg.q_object_acc),
             JointLimitBounds(robot.limits, robot.leg_of_joint, cfg.joint_limit_horizon, cfg.joint_brake_acc),
@@ -147,15 +149,13 @@ class WholeBodyController:
         self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x])
         self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
+        self._p_refs = self.params.span(REFERENCES)
+        self._p_contact = self.params.span(CONTACTS)
         for task in self.tasks:
             task.setup(self.params)
         if self.observer is not None:
             self.observer.setup(self.params)
         self._per_tick = [t for t in self.tasks if type(t).update is not QPTask.update]
-        first = builder.params[next(iter(REFERENCE_BLOCKS))].offset
-        self._p_refs = p[first : first + sum(r * c for r, c in REFERENCE_BLOCKS.values())]
-        first = builder.params[next(iter(CONTACT_BLOCKS))].offset
-        self._p_contact = p[first : first + 12]
         self._bind_outputs()
         self.solver = make_solver(cfg.solver, soc=exact, settings=cfg.solver_settings)
         self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact, settings=cfg.solver_settings) for n in cfg.fallbacks]
@@ -167,6 +167,11 @@ class WholeBodyController:
         self.setup_time_s = time.perf_counter() - t0
 
     # -- build ------------------------------------------------------------------------------------
+    def _scaled(self, com: list, base: list) -> list:
+        """CoM and base-orientation gains of the config carried to this robot (:mod:`wbc.gains`)."""
+        s = self.gain_scale
+        return [s.mass * k for k in com] + [s.inertia * k for k in base]
+
     def _post_outputs(self, maps: dict[str, ca.SX], inputs: list[ca.SX]) -> dict[str, ca.SX]:
         """What follows from a solution x: torques (clipped to the limits), the QP's forces and the
         observer's next integral (paper IV-C.4: the torques are the actuated rows of (9)/(13))."""
@@ -306,6 +311,7 @@ class WholeBodyController:
             "solver_targets": profile(self.config.solver_settings).describe(), "tick": "fused" if self.fused else "staged",
             "codegen": self.compiled.mode, "compile_s": self.compiled.compile_time_s, "variables": self.layout.size,
             "rows": int(self.qp.b_eq.size + self.qp.l_in.size), "fallback_solves": self.fallbacks, "qp_failures": self.failures,
+            "gain_scale": {"mass": self.gain_scale.mass, "inertia": self.gain_scale.inertia},
         }
 
     def contact_state(self, stance=None, min_normal_force: float | None = None) -> ContactState:

@@ -6,6 +6,7 @@ import numpy as np
 
 from robots.errors import UnknownNameError
 
+from .layout import Blocks
 from .qp_builder import ParameterBlock
 
 
@@ -29,3 +30,15 @@ class Params:
 
     def __contains__(self, name: str) -> bool:
         return name in self._views
+
+    def span(self, layout: "Blocks") -> np.ndarray:
+        """The view of p that holds every block of ``layout`` (e.g. the references), which the QP
+        declared one after the other in the layout's order and shapes: one copy hands them over."""
+        names = list(layout)
+        first = self.blocks[names[0]].offset
+        for name in names:
+            blk = self.blocks.get(name)
+            if blk is None or blk.shape != layout.shapes[name] or blk.offset != first + layout.offsets[name]:
+                raise RuntimeError(f"QP parameter {name!r} is not laid out as the layout declares it "
+                                   f"({layout.shapes[name]} at {layout.offsets[name]} from {names[0]!r})")
+        return self.vector[first : first + layout.size]

@@ -24,7 +24,7 @@ import numpy as np
 
 from robots.errors import WaiterError
 
-from .robot_terms import term_shapes
+from .robot_terms import term_layout
 
 SOLVER_INFINITY = 1e30
 """Infinite bounds as active-set solvers take them (DAQP's and qpOASES' convention)."""
@@ -98,14 +98,12 @@ class QPBuilder:
 
     def __post_init__(self) -> None:
         self.z = ca.SX.sym("zeta", self.layout.size)
-        shapes = term_shapes(self.layout.nv)
-        self.n_terms = sum(r * c for r, c in shapes.values())
+        terms = term_layout(self.layout.nv)
+        self.n_terms = terms.size
         self.t = ca.SX.sym("terms", self.n_terms)
         self.terms: dict[str, ca.SX] = {}
-        offset = 0
-        for name, (r, c) in shapes.items():
-            self.terms[name] = ca.reshape(self.t[offset : offset + r * c], r, c)
-            offset += r * c
+        for name, (r, c) in terms.shapes.items():
+            self.terms[name] = ca.reshape(self.t[terms.slice(name)], r, c)
 
     # -- decision variables and parameters ---------------------------------------------------
     def var(self, name: str) -> ca.SX:

@@ -23,7 +23,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from robots import FOOT_FRAMES, OBJECT_FRAME, Robot
+from robots import OBJECT_FRAME, Robot
+
+from .layout import Blocks
+from .references import N_FEET
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL
@@ -33,15 +36,15 @@ TERM_BLOCKS = {
     "M": ("nv", "nv"),
     "h": ("nv", 1),
     "Mdot_v": ("nv", 1),
-    "J_feet": (12, "nv"),
-    "drift_feet": (12, 1),
+    "J_feet": (3 * N_FEET, "nv"),
+    "drift_feet": (3 * N_FEET, 1),
     "J_obj": (6, "nv"),
     "drift_obj": (6, 1),
     "V_obj": (6, 1),
     "R_obj": (3, 3),
     "p_obj": (3, 1),
-    "p_feet": (3, 4),
-    "v_feet": (3, 4),
+    "p_feet": (3, N_FEET),
+    "v_feet": (3, N_FEET),
     "com": (3, 1),
     "vcom": (3, 1),
     "I_com": (3, 3),
@@ -55,26 +58,21 @@ TERM_BLOCKS = {
 TERMS = ("auto", "numeric", "symbolic")
 
 
-def term_shapes(nv: int) -> dict[str, tuple[int, int]]:
+def term_layout(nv: int) -> Blocks:
     """TERM_BLOCKS with the robot's sizes filled in."""
     sizes = {"nv": nv, "nj": nv - 6}
-    return {name: (sizes.get(r, r), sizes.get(c, c)) for name, (r, c) in TERM_BLOCKS.items()}
+    return Blocks({name: (sizes.get(r, r), sizes.get(c, c)) for name, (r, c) in TERM_BLOCKS.items()})
 
 
 class TermVector:
     """The robot-term vector and a named, writable (rows, cols) view of each block."""
 
     def __init__(self, nv: int) -> None:
-        self.shapes = term_shapes(nv)
-        self.offsets: dict[str, int] = {}
-        size = 0
-        for name, (r, c) in self.shapes.items():
-            self.offsets[name] = size
-            size += r * c
-        self.vector = np.zeros(size)
-        for name, (r, c) in self.shapes.items():
-            flat = self.vector[self.offsets[name] : self.offsets[name] + r * c]
-            setattr(self, name, flat if c == 1 else flat.reshape(c, r).T)
+        self.layout = term_layout(nv)
+        self.shapes, self.offsets = self.layout.shapes, self.layout.offsets
+        self.vector = np.zeros(self.layout.size)
+        for name in self.layout:
+            setattr(self, name, self.layout.matrix(self.vector, name))
 
     @property
     def feet(self) -> np.ndarray:
@@ -94,7 +92,7 @@ class RobotTerms(TermVector):
         self.robot = robot
         self.model = robot.model
         self.data = robot.model.createData()
-        self.foot_ids = [robot.frame_ids[f] for f in FOOT_FRAMES]
+        self.foot_ids = [robot.frame_ids[f] for f in robot.foot_frames]
         self.obj_id = robot.frame_ids[OBJECT_FRAME]
         self._zero_a = np.zeros(robot.nv)
 

@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from robots import FOOT_FRAMES, OBJECT_FRAME, Robot
+from robots import OBJECT_FRAME, Robot
 
 from .codegen import BufferedFunction
 from .robot_terms import TERM_BLOCKS, TermVector
@@ -97,7 +97,7 @@ def frame_offsets(robot: Robot) -> dict[str, tuple[str, pin.SE3]]:
     """For the feet and {B}: (the body the frame is fixed to, the frame's pose in that body)."""
     m = robot.model
     out = {}
-    for name in FOOT_FRAMES + (OBJECT_FRAME,):
+    for name in robot.foot_frames + (OBJECT_FRAME,):
         frame = m.frames[robot.frame_ids[name]]
         body = frame
         while body.type != pin.FrameType.BODY:
@@ -132,7 +132,7 @@ def _adam_blocks(robot: Robot, q: ca.SX, v: ca.SX) -> dict[str, ca.SX]:
 
     J_feet, drift_feet, p_feet, v_feet = [], [], [], []
     offsets = frame_offsets(robot)
-    for foot in FOOT_FRAMES:
+    for foot in robot.foot_frames:
         body, off = offsets[foot]
         R, p, J, drift = link(body)
         r = off.translation
@@ -174,7 +174,7 @@ def _pinocchio_casadi_blocks(robot: Robot, q: ca.SX, v: ca.SX) -> dict[str, ca.S
     cpin.forwardKinematics(model, data, q, v, ca.SX.zeros(robot.nv))
     cpin.updateFramePlacements(model, data)
     J_feet, drift_feet, p_feet, v_feet = [], [], [], []
-    for foot in FOOT_FRAMES:
+    for foot in robot.foot_frames:
         fid = robot.frame_ids[foot]
         J_feet.append(cpin.getFrameJacobian(model, data, fid, LWA)[:3, :])
         drift_feet.append(cpin.getFrameClassicalAcceleration(model, data, fid, LWA).linear)

@@ -1,4 +1,4 @@
-"""The episode's own config sections, ``[scenario]``, ``[object]`` and ``[sim]``, validated here."""
+"""The episode's own config sections, ``[scenario]``, ``[robot]``, ``[object]`` and ``[sim]``, validated here."""
 
 from __future__ import annotations
 
@@ -44,6 +44,25 @@ class ScenarioConfig:
         if not 0 <= self.seed < 2**63:
             raise ParameterError("scenario.seed", self.seed, "an integer in [0, 2^63)")
         return self
+
+
+@dataclass
+class RobotConfig:
+    name: str = "dogbot_arm"
+    """A shipped robot (``waiter robots`` lists them): dogbot_arm (the paper's DogBot V4 + arm), b1_z1,
+    anymal_kinova."""
+    description: str = ""
+    """A robot description file of one's own (``robot.toml``, see docs/robots.md); it wins over ``name``."""
+
+    def validate(self) -> "RobotConfig":
+        self.load()
+        return self
+
+    def load(self):
+        """The :class:`~robots.description.RobotDescription` this section names."""
+        from robots.description import find_description
+
+        return find_description(self.name, self.description)
 
 
 @dataclass

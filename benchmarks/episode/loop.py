@@ -91,7 +91,7 @@ class Episode:
         t_setup = time.perf_counter()
         self.cfg = cfg
         obj = cfg.object_spec()
-        self.robot = robot = Robot(object_side=obj.side)
+        self.robot = robot = Robot(object_side=obj.side, description=cfg.robot.load())
         self.scene = scene = build_scene(cfg.scenario.name, obj, ground_friction=cfg.sim.ground_friction,
                                          timestep=cfg.sim.timestep, robot=robot, walk_length=cfg.scenario.walk_length)
         self.m, self.d = scene.model, scene.data
@@ -125,7 +125,7 @@ class Episode:
         if video:
             from .video import VideoRecorder
 
-            self.recorder = VideoRecorder(self.m, video)
+            self.recorder = VideoRecorder(scene, video)
         self.viewer = None
         if view:
             from mujoco import viewer as mj_viewer

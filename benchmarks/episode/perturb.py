@@ -86,8 +86,7 @@ class Perturbations:
         m, d = scene.model, scene.data
         oq = scene.object_qpos
         if np.any(self.object_xy):
-            sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
-            R_tray = d.site_xmat[sid].reshape(3, 3)
+            R_tray = d.site_xmat[scene.tray_site].reshape(3, 3)
             d.qpos[oq : oq + 3] += R_tray @ np.array([self.object_xy[0], self.object_xy[1], 0.0])
         if np.any(self.offset_xy) or self.offset_yaw:
             c, s = np.cos(self.offset_yaw), np.sin(self.offset_yaw)

@@ -34,6 +34,8 @@ import numpy as np
 
 from robots.state import matrices_to_quat_wxyz, quat_wxyz_to_matrices
 
+from wbc.references import REFERENCES, TIME_ONLY
+
 from ..atomic import atomic_open
 
 FLOAT64_KEYS = ("t", "object_goal")
@@ -52,7 +54,7 @@ class RunLog:
         nj = nv - 6
         shapes = {
             "t": (), "qpos": (m.nq,), "qvel": (m.nv,), "q": (nq,), "v": (nv,), "tray_pos": (3,), "tray_mat": (9,),
-            "com_pos": (3,), "feet_pos": (4, 3), "refs": (38,), "tray_forces_qp": (4, 3), "ground_forces_qp": (4, 3),
+            "com_pos": (3,), "feet_pos": (4, 3), "refs": (TIME_ONLY.stop - TIME_ONLY.start,), "tray_forces_qp": (4, 3), "ground_forces_qp": (4, 3),
             "tau": (nj,), "observer_base_force": (3,), "object_qacc": (6,), "object_mat": (9,),
             "tray_sensor": (m.sensor_dim[_sensor_id(m, "tray_contact")],), "tray_pos_after": (3,), "tray_mat_after": (9,),
             "object_pos_after": (3,), **{f"{k}_us": () for k in TIMINGS},
@@ -88,7 +90,7 @@ class RunLog:
         self._tray_mat[i] = d.site_xmat[self._tray_site]
         self._com[i] = est.terms.com
         self._feet[i] = est.terms.feet
-        self._refs[i] = refs.vector[:38]
+        self._refs[i] = refs.vector[TIME_ONLY]
         if out.tray_forces is not None:
             self._tray_f[i] = out.tray_forces
         if out.ground_forces is not None:
@@ -129,10 +131,10 @@ class RunLog:
             "object_vel": np.concatenate([qvel[:, ov : ov + 3], np.einsum("tij,tj->ti", R_obj, qvel[:, ov + 3 : ov + 6])], axis=1),
             "object_acc": np.concatenate([D["object_qacc"][:n, :3],
                                           np.einsum("tij,tj->ti", D["object_mat"][:n].reshape(-1, 3, 3), D["object_qacc"][:n, 3:])], axis=1),
-            "object_pos_ref": D["refs"][:n, 19:22],
+            "object_pos_ref": D["refs"][:n, REFERENCES.column("obj_ref", 0)],
             "tray_pos": D["tray_pos"][:n], "tray_quat_wxyz": matrices_to_quat_wxyz(D["tray_mat"][:n]),
             "base_pos": qpos[:, bq : bq + 3], "base_quat_wxyz": qpos[:, bq + 3 : bq + 7],
-            "base_vel": D["v"][:n, :6], "com_pos": D["com_pos"][:n], "com_pos_ref": D["refs"][:n, 0:3],
+            "base_vel": D["v"][:n, :6], "com_pos": D["com_pos"][:n], "com_pos_ref": D["refs"][:n, REFERENCES.column("com_ref", 0)],
             "joint_pos": D["q"][:n, 7:], "joint_vel": D["v"][:n, 6:],
         }
         from .reader import tray_contact_forces

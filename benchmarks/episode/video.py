@@ -10,16 +10,21 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from robots.scenes import Scene
 
 
 class VideoRecorder:
     """Renders a camera that follows the trunk at ``fps`` frames per simulated second, and keeps as
     a poster (``<video>.png``) the frame where the tray is lowest (passing under the lintel)."""
 
-    def __init__(self, model: mujoco.MjModel, path: str | Path, fps: int = 30, width: int = 960, height: int = 544) -> None:
+    def __init__(self, scene: "Scene", path: str | Path, fps: int = 30, width: int = 960, height: int = 544) -> None:
+        model = scene.model
         imageio = _imageio()
 
         self.path = Path(path)
@@ -27,7 +32,7 @@ class VideoRecorder:
         self.renderer = mujoco.Renderer(model, height=height, width=width)
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        self.camera.trackbodyid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+        self.camera.trackbodyid = scene.trunk_body
         self.camera.distance, self.camera.azimuth, self.camera.elevation = 2.2, 35.0, -20.0
         self.period = 1.0 / fps
         self.next_t = 0.0
@@ -35,7 +40,7 @@ class VideoRecorder:
         self.last_frame: np.ndarray | None = None
         self.poster: np.ndarray | None = None
         self._poster_z = np.inf
-        self._tray = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tray_top")
+        self._tray = scene.tray_site
 
     def maybe_capture(self, t: float, data: mujoco.MjData) -> None:
         if t + 1e-9 < self.next_t:

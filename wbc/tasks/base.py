@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
+from robots import OBJECT_FRAME
 from robots.object import VERTEX_SIGNS
 
 from ..references import CONTACT_BLOCKS, REFERENCE_BLOCKS
@@ -31,7 +32,7 @@ class TickContext:
     refs: "References"
     contact: "ContactState"
     foot_contact: np.ndarray
-    """The feet touching the ground in this tick's measurement (4 booleans, fl, fr, bl, br)."""
+    """The feet touching the ground in this tick's measurement (4 booleans, in the description's leg order)."""
 
 
 class QPTask(ABC):
@@ -86,9 +87,9 @@ class Symbols:
             self.p[name] = qp.param(name, r, c)
         self.v_dot = qp.var("v_dot")
         self.M = symmetric_from_upper(self.t["M"], robot.mass_matrix_pattern())
-        support = np.vstack([robot.support(f) for f in ("fl_foot", "fr_foot", "bl_foot", "br_foot")])
+        support = np.vstack([robot.support(f) for f in robot.foot_frames])
         self.J_feet = self.t["J_feet"] * ca.DM(np.repeat(support, 3, axis=0).astype(float))
-        self.J_obj = self.t["J_obj"] * ca.DM(np.tile(robot.support("object_com"), (6, 1)).astype(float))
+        self.J_obj = self.t["J_obj"] * ca.DM(np.tile(robot.support(OBJECT_FRAME), (6, 1)).astype(float))
         self.edges_gr = qp.param("edges_gr", 3, cols)
         self.edges_b = qp.param("edges_b", 3, cols)
         self.half_side = qp.param("half_side")
