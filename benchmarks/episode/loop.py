@@ -251,7 +251,8 @@ class Episode:
         arrays.update(mu=obj.friction, mass=obj.mass, side=obj.side, dt=self.dt, scenario=cfg.scenario.name,
                       object_goal=np.asarray(self.scene.course.object_goal if cfg.scenario.name != "stand"
                                              else self.scene.course.object_start, float),
-                      config_json=json.dumps(cfg.to_dict()), joint_names=np.array(self.robot.joint_names))
+                      config_json=json.dumps(cfg.to_dict()), joint_names=np.array(self.robot.joint_names),
+                      leg_names=np.array(self.robot.leg_names))
         metrics = compute_metrics(arrays)
         if interrupted:
             metrics.update(status="interrupted", success=False)

@@ -11,14 +11,15 @@ object in the simulator, tray frame); ``tray_forces_sim`` and ``tray_points_sim`
 simulator's tray/object contact forces and points, tray frame, zero-padded; ``tray_contacts_sim``
 their count; all three from the tick's last simulation step, read after it from MuJoCo's contact
 sensor); ``stance`` and
-``foot_contact`` (T x 4 bool: commanded stance, simulator contact, feet in the order fl, fr, bl, br);
+``foot_contact`` (T x 4 bool: commanded stance, simulator contact, feet in the order ``leg_names``);
 ``feet_pos`` (T x 4 x 3); ``joint_pos``, ``joint_vel``, ``tau`` (T x n, Pinocchio joint order:
 ``joint_names``); ``wall_contact`` (T bool); ``observer_base_force`` (T x 3, the observer's estimate of
 an external force at the trunk, {W}); timings in microseconds: ``tick_us`` (reading the state to
 writing the actuator command) and its stages ``estimate_us`` (state reading and robot terms),
 ``plan_us``, ``control_us`` (the controller's step), ``solve_us`` (the controller's solve stage, inside
 ``control_us``); ``qp_status`` (0 = solved, 1 = failed). Scalars: ``mu``, ``mass``, ``side``, ``dt``,
-``object_goal`` (3), ``scenario``, ``config_json``, ``joint_names``.
+``object_goal`` (3), ``scenario``, ``config_json``, ``joint_names``, ``leg_names`` (the description's
+leg order of every per-foot array).
 
 Per tick the recorder copies a few contiguous blocks (the simulator's qpos, qvel, the measured
 state, the references, the controller's outputs); :meth:`RunLog.arrays` derives the arrays above
@@ -185,12 +186,12 @@ def log_frame(log: dict):
     import pandas as pd
 
     joints = [str(j) for j in log.get("joint_names", [])]
-    feet = ("fl", "fr", "bl", "br")
+    feet = tuple(str(f) for f in log.get("leg_names", [f"leg{i}" for i in range(4)]))
     cols: dict[str, np.ndarray] = {}
     attrs: dict = {}
     for key, val in log.items():
         a = np.asarray(val)
-        if a.ndim == 0 or key in ("object_goal", "joint_names"):
+        if a.ndim == 0 or key in ("object_goal", "joint_names", "leg_names"):
             attrs[key] = a.tolist()
             continue
         if a.ndim == 1:
