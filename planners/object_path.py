@@ -39,14 +39,21 @@ class PathSpec:
 
 def allowed_height(course: Course, y: np.ndarray, side: float, clearance: float, y_pad: float = 0.0) -> np.ndarray:
     """Highest allowed z of the object's CoM at each y (inf where no obstacle is above); ``y_pad``
-    widens the obstacle's span (the band's node spacing, so the spline between nodes stays clear)."""
+    widens the obstacle's span (the band's node spacing, so the spline between nodes stays clear).
+
+    The span is where the object's footprint, or behind it the robot's parts that stand higher than
+    the lintel (``course.trail``), is under the wall, widened by the clearance."""
     zmax = np.full_like(y, np.inf, dtype=float)
     w = course.wall
     if w is None:
         return zmax
     lo, hi = w.y_range
-    half = side / 2.0 + clearance + y_pad
-    inside = (y > lo - half) & (y < hi + half)
+    ahead = side / 2.0 + clearance + y_pad
+    behind = max(side / 2.0, course.trail) + clearance + y_pad
+    if course.object_goal[1] < course.object_start[1]:  # travelling along -y: the trailing parts pass the wall's low side last
+        inside = (y > lo - behind) & (y < hi + ahead)
+    else:
+        inside = (y > lo - ahead) & (y < hi + behind)
     zmax[inside] = w.gap_height - clearance - side / 2.0
     return zmax
 

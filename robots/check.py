@@ -138,6 +138,43 @@ def highest_part_above_object(robot, q: np.ndarray, object_side: float | None = 
     return best
 
 
+def trailing_reach(robot, q: np.ndarray, height: float, direction: np.ndarray) -> tuple[float, str] | None:
+    """(distance, body): how far behind the object's CoM, against the horizontal unit ``direction``
+    of travel, the robot reaches with a part that stands higher than ``height`` at configuration q
+    and lies (in part) outside the tray's footprint; None when every such part is under the tray.
+
+    Parts under the tray and below its top pass under a lintel whenever the tray does; the others
+    (an elbow, a shoulder behind the tray) pass it later, so the course's object path keeps the object
+    under the lintel until they have passed (:func:`planners.object_path.allowed_height`)."""
+    m = robot.mj_model
+    d = mujoco.MjData(m)
+    robot.state_map(m).to_mujoco(q, np.zeros(robot.nv), d.qpos, d.qvel)
+    mujoco.mj_forward(m, d)
+    tray = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, robot.description.tray.body)
+    tray_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, robot.description.tray.geom)
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, robot.description.tray.site)
+    u = np.array([direction[0], direction[1], 0.0]) / np.linalg.norm(direction[:2])
+    centre = d.site_xpos[site]
+
+    def extent(g: int) -> tuple[float, float, float]:
+        """(top z, the nearest and the farthest distance behind the tray's centre) of geom g's box."""
+        R = d.geom_xmat[g].reshape(3, 3)
+        c = d.geom_xpos[g] + R @ m.geom_aabb[g, :3]
+        h = np.abs(R) @ m.geom_aabb[g, 3:]
+        behind, half = float(-(c - centre) @ u), float(np.abs(u) @ h)
+        return float(c[2] + h[2]), behind - half, behind + half
+
+    tray_far = extent(tray_geom)[2]
+    best = None
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] == tray:
+            continue
+        top, _, far = extent(g)
+        if top > height and far > tray_far and (best is None or far > best[0]):
+            best = (far, m.body(m.geom_bodyid[g]).name)
+    return best
+
+
 def static_margin(robot, q: np.ndarray) -> float | None:
     """The largest t such that forces with normal components >= t carry the robot and the object
     standing at q, inside friction pyramids of mu = STATIC_FRICTION and with torques within limits;

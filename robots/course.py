@@ -57,6 +57,10 @@ class Course:
     ground_friction: float = 1.0
     object_start: tuple[float, float, float] = OBJECT_START
     object_goal: tuple[float, float, float] = OBJECT_GOAL
+    trail: float = 0.0
+    """How far behind the object's CoM (m, along the path) the robot carries a part higher than the
+    lintel outside the tray's footprint (:func:`robots.check.trailing_reach`; 0 for DogBot + arm, whose
+    higher parts are under the tray): the object stays under the lintel until that part has passed."""
 
 
 PAPER_BLOCKS = (
@@ -70,6 +74,9 @@ PAPER_BLOCKS = (
 
 LINTEL_THICKNESS = 0.1
 """The paper's lintel spans 0.65 to 0.75 m: a wall for a higher gap is at least this much higher."""
+TRAIL_MARGIN = 0.02
+"""A robot part within this distance (m) below the lintel at the start counts as higher than it
+(:attr:`Course.trail`): the object planners' default clearance."""
 GOAL_OFFSET = (0.0, OBJECT_GOAL[1] - OBJECT_START[1], 0.0)
 """p_f - p_i: the object travels 3.4 m along -y."""
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from .course import Course, course_for
+from .course import TRAIL_MARGIN, Course, course_for
 from .errors import UnknownNameError, WaiterError, require_positive
 from .object import ObjectSpec
 from .robot import Robot
@@ -124,13 +124,17 @@ def build_scene(
     course = dataclasses.replace(course, ground_friction=ground_friction, object_goal=goal)
     q0 = start_configuration(robot, course.object_start)
     if course.wall is not None:
-        from .check import highest_part_above_object
+        from .check import highest_part_above_object, trailing_reach
 
         high = highest_part_above_object(robot, q0, obj.side)
         if high is not None:
             raise WaiterError(f"robot {robot.name!r} cannot pass the course's lintel: its {high[0]!r} stands at {high[1]:.3f} m, "
                               f"above the object's top ({high[2]:.3f} m), and the lintel is laid {course.wall.gap_height:.3f} m "
                               "high from the object's start height; the walk scenario has no wall")
+        trail = trailing_reach(robot, q0, course.wall.gap_height - TRAIL_MARGIN,
+                               np.subtract(course.object_goal, course.object_start))
+        if trail is not None:
+            course = dataclasses.replace(course, trail=round(trail[0], 6))
 
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     spec.modelname = f"{robot.name}_{name}"

@@ -144,10 +144,7 @@ def test_shipped_robots_pass_the_check_or_say_why():
     for name in shipped_robots():
         desc, problems = check_robot(name)
         assert desc is not None
-        if name == "anymal_kinova":  # its Jaco2 stands above the tray: the course's lintel would meet it
-            assert len(problems) == 1 and "above the object's top" in problems[0]
-        else:
-            assert problems == [], problems
+        assert problems == [], (name, problems)
 
 
 def test_description_errors_name_the_key(tmp_path):
@@ -182,19 +179,49 @@ def test_course_rule_and_up_front_refusal():
     assert b1.description.lintel_height == pytest.approx(1.05)
     high = course_for(b1.description.start.object)
     assert high.wall.gap_height == pytest.approx(1.05) and high.wall.height == pytest.approx(1.15)
+    ak = Robot("anymal_kinova").description  # the Jaco2 with its elbow up: above the object's top
+    elbow_up = dataclasses.replace(ak, arm=dataclasses.replace(ak.arm, start=(4.71238898038469, 3.07, 0.45, 0.0, 1.99, 0.0)),
+                                   start=dataclasses.replace(ak.start, object=(0.0, -0.7, 1.0)))
     with pytest.raises(WaiterError, match="cannot pass the course's lintel: its 'j2s6s200_link_3'"):
-        build_scene("course", robot=Robot("anymal_kinova"))
+        build_scene("course", robot=Robot(description=elbow_up))
+    _, problems = check_robot(elbow_up)
+    assert len(problems) == 1 and "above the object's top" in problems[0]
+
+
+def test_the_object_stays_under_the_lintel_until_the_arm_has_passed():
+    """B1 + Z1 carries its elbow 0.45 m behind the tray, higher than the lintel: the planned object
+    path keeps the object down until that elbow is clear of the wall; DogBot's higher parts are under
+    its tray, so its course (and its path) are the paper's."""
+    from planners.object_path import plan_object_path
+    from robots import build_scene
+    from robots.check import trailing_reach
+    from robots.object import ObjectSpec
+
+    dog = build_scene("course", ObjectSpec(side=0.06), robot=Robot("dogbot_arm", 0.06))
+    assert dog.course.trail == 0.0
+    sc = build_scene("course", robot=Robot("b1_z1"))
+    reach = trailing_reach(sc.robot, sc.q_start, sc.course.wall.gap_height - 0.02, np.array([0.0, -1.0]))
+    assert reach[1] == "link02" and sc.course.trail == pytest.approx(reach[0], abs=1e-6) and reach[0] > 0.4
+    lo, _ = sc.course.wall.y_range
+    for name in ("paper", "quintic"):
+        t, p, _, _ = plan_object_path(name, sc.course, 0.08, 0.15).sample(0.01)
+        top = p[:, 2] + 0.04
+        clear_of_wall = p[:, 1] + sc.course.trail < lo  # the elbow has passed the wall
+        assert np.all(top[~clear_of_wall & (p[:, 1] < lo)] < sc.course.wall.gap_height), name
+        assert top[-1] > sc.course.wall.gap_height  # and the object comes back up after it
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["b1_z1", "anymal_kinova"])
-def test_another_robot_walks_carrying_the_object(name):
-    """The same controller, planner and harness on another legged manipulator: a 1.5 m walk."""
+def test_another_robot_walks_the_course_carrying_the_object(name):
+    """The same controller, planner and harness on another legged manipulator: the paper's course
+    (blocks, the wall laid from the robot's object height), the default object, to the goal."""
     from benchmarks.episode.loop import run_episode
 
-    cfg = load_config(None, [f"robot.name={name}", "scenario.name=walk", "scenario.walk_length=1.5"])
+    cfg = load_config(None, [f"robot.name={name}"])
     r = run_episode(cfg)
     assert r["status"] == "success", r["stop_reason"]
+    assert not r["wall_contact"] and not r["fell"]
     assert r["slip_max_m"] < 2e-3 and r["object_goal_error_m"] < 0.01 and r["qp_failures"] == 0
     assert r["controller"]["gain_scale"]["mass"] == pytest.approx(Robot(name).mass / 25.26)
 
