@@ -2,7 +2,9 @@
 
 Exit status: 0 success; 1 the episode did not succeed (``run``) or some runs of a campaign failed
 (``campaign``); 2 bad input (a config key, value, solver name, file or output path), with a one-line
-message naming it; 130 interrupted (Ctrl-C), after keeping what ran.
+message naming it; 3 the run ended but an output could not be written (a full disk: the summary is
+printed, the previous file kept); 128 + the signal's number when SIGINT (130), SIGTERM (143) or
+SIGHUP (129) stopped it, after keeping what ran.
 """
 
 from __future__ import annotations
@@ -20,8 +22,39 @@ if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.env
 from robots.errors import WaiterError  # noqa: E402
 
 from .atomic import atomic_open  # noqa: E402
+from .outputs import output_dir, output_file, refuse_clashes, write_text_atomic  # noqa: E402
 
-EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_OUTPUT, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
+"""Each ends a run as Ctrl-C does: what ran is kept, the exit status is 128 + the signal's number."""
+_received: list[int] = []
+
+
+def _stop_on_signal(signum, frame) -> None:
+    """The first stop signal raises KeyboardInterrupt where the program is (the episode loop keeps
+    what ran); the ones after it are ignored while the summary and the log are written."""
+    if not _received:
+        _received.append(signum)
+        raise KeyboardInterrupt
+    print("waiter: still saving what ran (SIGKILL stops at once)", file=sys.stderr)
+
+
+def install_stop_signals() -> dict:
+    """Handle the stop signals (not those ignored, as ``nohup`` ignores SIGHUP); returns the handlers
+    replaced, for :func:`main` to put back."""
+    import signal
+
+    _received.clear()
+    previous = {}
+    for name in STOP_SIGNALS:
+        sig = getattr(signal, name, None)
+        if sig is not None and signal.getsignal(sig) is not signal.SIG_IGN:
+            previous[sig] = signal.signal(sig, _stop_on_signal)
+    return previous
+
+
+def _interrupted_status() -> int:
+    return 128 + _received[0] if _received else EXIT_INTERRUPTED
 
 
 def _jsonable(x):
@@ -32,44 +65,6 @@ def _jsonable(x):
     if isinstance(x, (list, tuple)):
         return [_jsonable(v) for v in x]
     return x
-
-
-def output_file(path: str | None, option: str) -> Path | None:
-    """Check, before anything runs, that ``path`` can be written as a file: its directory exists (or
-    is created) and is writable, and the path is not a directory."""
-    if not path:
-        return None
-    p = Path(path)
-    if p.is_dir():
-        raise WaiterError(f"{option} {path!r} is a directory; expected a file path")
-    try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise WaiterError(f"{option} {path!r}: cannot create its directory ({exc.strerror})") from None
-    if not os.access(p.parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
-        raise WaiterError(f"{option} {path!r} is not writable")
-    return p
-
-
-def output_dir(path: str | None, option: str) -> Path | None:
-    """Check, before anything runs, that ``path`` is (or can be made) a writable directory."""
-    if not path:
-        return None
-    p = Path(path)
-    if p.exists() and not p.is_dir():
-        raise WaiterError(f"{option} {path!r} is a file; expected a directory")
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise WaiterError(f"{option} {path!r}: cannot create it ({exc.strerror})") from None
-    if not os.access(p, os.W_OK):
-        raise WaiterError(f"{option} {path!r} is not writable")
-    return p
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    with atomic_open(path) as fh:
-        fh.write(text)
 
 
 def cmd_solvers(args) -> int:
@@ -87,12 +82,24 @@ def cmd_config(args) -> int:
     return EXIT_OK
 
 
+def refuse_custom_from_files(customs: set[str], args) -> None:
+    """A ``controller.custom`` that a file names (not ``--set`` on this command line) is imported and
+    run only with ``--allow-custom``: a config shared with you cannot run code unasked."""
+    typed = {s.partition("=")[2].strip().strip("'\"") for s in args.set or [] if s.replace(" ", "").startswith("controller.custom=")}
+    unasked = sorted(c for c in customs if c and c not in typed)
+    if unasked and not args.allow_custom:
+        raise WaiterError(f"{args.config} names controller.custom = {unasked[0]!r}: importing it runs that module's code; "
+                          "pass --allow-custom to run it (or give it with --set controller.custom=...)")
+
+
 def cmd_run(args) -> int:
     from .config import load_config
 
     cfg = load_config(args.config, args.set or [])
+    refuse_custom_from_files({cfg.controller.custom}, args)
     js, lg = output_file(args.json, "--json"), output_file(args.log, "--log")
     video = output_file(args.video, "--video")
+    refuse_clashes([("the config", args.config)], [("--json", js), ("--log", lg), ("--video", video)])
     plots = output_dir(args.plots, "--plots")
     if video is not None:
         from .episode.video import check_rendering
@@ -108,22 +115,52 @@ def cmd_run(args) -> int:
         for p in plot_episode(summary.log, plots):
             print(f"plot: {p}", file=sys.stderr)
     _print_summary(summary)
-    if lg is not None:
+    failed_outputs = [f"--log {summary['log_error']}"] if "log_error" in summary else []
+    if lg is not None and not failed_outputs:
         print(f"log: {lg}", file=sys.stderr)
     if js is not None:
-        write_text_atomic(js, json.dumps(_jsonable(dict(summary)), indent=2))
+        try:
+            write_text_atomic(js, json.dumps(_jsonable(dict(summary)), indent=2))
+        except OSError as exc:
+            failed_outputs.append(f"--json {js}: {exc.strerror or exc}")
+    for f in failed_outputs:
+        print(f"waiter: error: cannot write {f} (the previous file, if any, is kept; the summary is above)", file=sys.stderr)
     if summary["status"] == "interrupted":
         print("waiter: interrupted; the summary and log above cover the ticks that ran", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _interrupted_status()
+    if failed_outputs:
+        return EXIT_OUTPUT
     return EXIT_OK if summary["success"] else EXIT_FAILED
+
+
+DRY_RUN_SAMPLE = 5
 
 
 def cmd_campaign(args) -> int:
     from .campaign import load_campaign, run_campaign
+    from .campaign.grid import estimate_wall_s
 
-    camp = load_campaign(args.config, args.set or [])
+    camp = load_campaign(args.config, args.set or [], large_ok=args.yes or args.dry_run)
     out = args.out or str(Path("runs") / camp.name)
-    output_dir(out, "--out")
+    refuse_clashes([("--reuse", r) for r in args.reuse or ()], [("--out", out)])
+    if not args.dry_run:
+        output_dir(out, "--out")
+    elif Path(out).exists() and not Path(out).is_dir():
+        raise WaiterError(f"--out {out!r} is a file; expected a directory")
+    specs = camp.runs()
+    refuse_custom_from_files({spec.config["controller"]["custom"] for spec in specs}, args)
+    jobs = args.jobs or os.cpu_count() or 1
+    est = estimate_wall_s(specs, jobs)
+    est_text = f"{est / 3600.0:.1f} h" if est >= 3600 else f"{max(1, round(est / 60.0))} min"
+    print(f"campaign {camp.name}: {len(specs)} runs into {out}, about {est_text} with --jobs {jobs} (a rough estimate from "
+          "each run's simulated length; runs already done or reused are skipped)", file=sys.stderr)
+    if args.dry_run:
+        print(f"factors: {', '.join(camp.factors) or '(none)'}; repetitions {camp.repetitions} from seed {camp.seed0}")
+        for spec in specs[:DRY_RUN_SAMPLE]:
+            print(f"  run {spec.index} {spec.run_id} {spec.variant + ' ' if spec.variant else ''}{json.dumps(spec.swept)}")
+        if len(specs) > DRY_RUN_SAMPLE:
+            print(f"  ... and {len(specs) - DRY_RUN_SAMPLE} more; nothing was written")
+        return EXIT_OK
     store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
                          export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()),
                          overwrite=args.overwrite, retry_failed=args.retry_failed)
@@ -153,6 +190,10 @@ def cmd_compare(args) -> int:
         if not sep or not label or not directory:
             raise WaiterError(f"compare: {item!r} is not LABEL=DIR (e.g. consistent=results/paper)")
         campaigns[label] = directory
+    if out:
+        inputs = [(f"{label}'s {name}", Path(d) / name) for label, d in campaigns.items()
+                  for name in ("runs.csv", "campaign.json")]
+        refuse_clashes(inputs, [("--out", out), ("--out's table", out.with_suffix(".csv"))])
     table, text = compare(campaigns)
     if out:
         write_text_atomic(out, text + "\n")
@@ -282,7 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     shipped = ", ".join(sorted(f.stem for f in CONFIG_DIR.glob("*.toml") if f.stem != "perturbations"))
     ap = argparse.ArgumentParser(prog="waiter", description="Whole-body QP control of a legged waiter: run, benchmark, compare.",
-                                 epilog="exit status: 0 success, 1 a run (or a campaign's run) failed, 2 bad input, 130 interrupted",
+                                 epilog="exit status: 0 success, 1 a run (or a campaign's run) failed, 2 bad input, 3 an output could not be written, "
+                                        "128 + N stopped by signal N (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP)",
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     try:
         version = metadata.version("legged-waiter")
@@ -306,6 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--video", metavar="FILE", help="render an MP4 offscreen (needs the 'video' extra)")
     r.add_argument("--view", action="store_true", help="open the MuJoCo viewer, paced to real time")
     r.add_argument("--quiet", action="store_true", help="no progress line")
+    r.add_argument("--allow-custom", action="store_true", help="let the config file's controller.custom import and run its module")
     r.set_defaults(func=cmd_run)
     g = add("config", "print the resolved config as TOML (every key; `waiter run` reads it back)")
     g.add_argument("config", nargs="?", help="config file (TOML or JSON)")
@@ -323,6 +366,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--retry-failed", action="store_true", help="redo the runs that did not finish (status error, crashed or timeout_wall)")
     c.add_argument("--overwrite", action="store_true", help="let this campaign take over a directory that holds another one")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.add_argument("--dry-run", action="store_true", help="print the plan (runs, a sample, a time estimate) and write nothing")
+    c.add_argument("--yes", action="store_true", help="run a campaign of more than 2,000 runs")
+    c.add_argument("--allow-custom", action="store_true", help="let the campaign's controller.custom import and run its module")
     c.set_defaults(func=cmd_campaign)
     a = add("analyze", "ANOVA, normality and pairwise tests of a campaign (Markdown + CSV in DIR/analysis/)")
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
@@ -358,6 +404,9 @@ def main(argv: list[str] | None = None) -> int:
         args = argparse.Namespace(command=argv[0], rest=argv[1:], func=cmd_tool)
     else:
         args = parser.parse_args(argv)
+    import signal
+
+    previous = install_stop_signals()
     try:
         return args.func(args)
     except WaiterError as exc:
@@ -365,7 +414,10 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("waiter: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _interrupted_status()
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,8 +50,20 @@ every key of its version, so one it lacks takes this value and the run is reprod
 lists only what it changes and gets today's default."""
 
 
+RUN_ID = re.compile(r"[0-9a-f]{12}")
+"""A run's id: the first 12 hex digits of its resolved config's SHA-256 (:func:`config_digest`)."""
 DIGEST_OMITS_AT_DEFAULT = ("robot",)
 """Sections whose default value is not part of a run's id (the robot: every run before it was DogBot's)."""
+
+
+def config_digest(values: dict[str, dict[str, Any]]) -> str:
+    """The run id of a config's nested values (:meth:`Config.digest`; also of a stored run config as
+    it is on disk, to tell an edited ``configs/<id>.json`` from its id)."""
+    d = dict(values)
+    for sec in DIGEST_OMITS_AT_DEFAULT:
+        if sec in d and d[sec] == dataclasses.asdict(Config.__dataclass_fields__[sec].default_factory()):
+            del d[sec]
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
 
 
 class ConfigError(WaiterError):
@@ -74,11 +87,7 @@ class Config:
         """A short hash of the resolved config (for campaign tables and caches). A section added
         since the first stored campaigns (:data:`DIGEST_OMITS_AT_DEFAULT`) is left out while it holds
         its default, so a stored run keeps its id."""
-        d = self.to_dict()
-        for sec in DIGEST_OMITS_AT_DEFAULT:
-            if d.get(sec) == dataclasses.asdict(type(getattr(self, sec))()):
-                del d[sec]
-        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
+        return config_digest(self.to_dict())
 
     def object_spec(self):
         return self.object.spec()
@@ -183,6 +192,9 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
             data = data["config"]
         if not isinstance(data, dict):
             raise ConfigError(f"config file {str(p)!r}: expected a JSON object of sections")
+        if p.parent.name == "configs" and RUN_ID.fullmatch(p.stem) and config_digest(data) != p.stem:
+            raise ConfigError(f"config file {str(p)!r}: its content is run {config_digest(data)}, not the run {p.stem} its name says "
+                              "(edited after its campaign stored it); copy it under another name to run the edited config")
         for (section, key), value in ADDED_SINCE.items():
             if isinstance(data.get(section), dict):
                 data[section].setdefault(key, value)

@@ -20,6 +20,7 @@ import pinocchio as pin
 
 from .description import RobotDescription, find_description, load_description
 from .errors import WaiterError
+from .state import dense_mass_matrix
 
 STATIC_FRICTION = 0.3
 """The friction coefficient of the standing check: the controller's default ground friction."""
@@ -104,11 +105,7 @@ def _agreement(robot, q: np.ndarray) -> list[str]:
     smap = robot.state_map(m)
     smap.to_mujoco(q, np.zeros(robot.nv), d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
-    M = np.zeros((m.nv, m.nv))
-    try:
-        mujoco.mj_fullM(m, d, M)  # MuJoCo 4
-    except TypeError:
-        mujoco.mj_fullM(m, M, d.qM)  # MuJoCo 3
+    M = dense_mass_matrix(m, d)
     T = smap.velocity_transform(d.qpos)
     Mp = pin.crba(robot.model, robot.model.createData(), q)
     Mp = np.triu(Mp) + np.triu(Mp, 1).T

@@ -54,7 +54,8 @@ def start_configuration(robot: Robot, object_pos=None) -> np.ndarray:
         x0 = np.clip(q[arm], lo + margin, hi - margin)
         sol = least_squares(residual, x0, bounds=(lo + margin, hi - margin), xtol=1e-14, ftol=1e-14, gtol=1e-14)
     if np.max(np.abs(sol.fun)) > 1e-9:
-        raise RuntimeError(f"arm start: cannot place the object at {tuple(target)} (residual {sol.fun})")
+        raise RuntimeError(f"arm start: cannot place the object at {[round(float(x), 6) for x in target]} with the tray level "
+                           f"(the best the arm's ik_joints reach leaves {float(np.max(np.abs(sol.fun))):.3f}: m of position or sine of tilt)")
     q[arm] = sol.x
     q[0] = target[0] - (_frame_position(robot, q, OBJECT_FRAME)[0] - q[0])
     return q

@@ -15,6 +15,17 @@ import mujoco
 import numpy as np
 
 
+def dense_mass_matrix(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """MuJoCo's joint-space inertia M(q) (nv, nv) as a dense matrix, after ``mj_forward`` (MuJoCo 4's
+    ``mj_fullM(m, d, M)``; MuJoCo 3's ``mj_fullM(m, M, d.qM)``)."""
+    M = np.zeros((m.nv, m.nv))
+    try:
+        mujoco.mj_fullM(m, d, M)
+    except TypeError:
+        mujoco.mj_fullM(m, M, d.qM)
+    return M
+
+
 def wxyz_to_xyzw(q: np.ndarray) -> np.ndarray:
     """Reorder a quaternion (or a stack, last axis) from MuJoCo wxyz to Pinocchio xyzw."""
     return np.concatenate([q[..., 1:4], q[..., 0:1]], axis=-1)

@@ -6,6 +6,7 @@ import pinocchio as pin
 import pytest
 
 from robots import Robot, shipped_robots
+from robots.state import dense_mass_matrix
 
 TOL = 1e-8
 
@@ -38,11 +39,7 @@ def mujoco_terms(robot: Robot, q, v):
     smap = robot.state_map(m)
     smap.to_mujoco(q, v, d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
-    M = np.zeros((m.nv, m.nv))
-    try:
-        mujoco.mj_fullM(m, d, M)  # MuJoCo 4
-    except TypeError:
-        mujoco.mj_fullM(m, M, d.qM)  # MuJoCo 3
+    M = dense_mass_matrix(m, d)
     return m, d, smap, M, d.qfrc_bias.copy()
 
 

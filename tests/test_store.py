@@ -70,7 +70,7 @@ def test_another_campaign_into_the_same_directory_is_refused_unless_asked(tmp_pa
     other_file = tmp_path / "other.toml"
     other_file.write_text(CAMPAIGN.replace('"tiny"', '"other"'))
     other = load_campaign(str(other_file))
-    with pytest.raises(StoreError, match="holds campaign 'tiny'.*--overwrite"):
+    with pytest.raises(StoreError, match=r"holds campaign 'tiny' with a different name.*--overwrite"):
         CampaignStore(tmp_path / "out", other)
     CampaignStore(tmp_path / "out", other, overwrite=True)
     assert json.loads((tmp_path / "out" / "campaign.json").read_text())["name"] == "other"

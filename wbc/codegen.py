@@ -8,11 +8,12 @@ Two back ends, chosen by ``mode`` (``controller.codegen``):
 - ``"auto"``: ``jit`` when a compiler is found, else ``vm``.
 In all cases the call goes through ``Function.buffer()``: no NumPy <-> DM conversion per call.
 
-The cache is not trusted blindly: each library is installed with a digest of its bytes beside it
-(``<name>.sha256``) and checked before it is loaded; a library that is missing its digest, does not
-match it, or cannot be loaded is rebuilt. The cache directory is created readable by its owner
-only. When compiling fails, the function falls back to CasADi's VM with a warning that quotes the
-compiler's error.
+The cache is not trusted blindly: it must be a directory that only its user can write (created
+0700; one owned by another user or writable by others is not used), each library is installed with
+a digest of its bytes beside it (``<name>.sha256``) and checked before it is loaded, and a library or
+digest that another user could have written, that is missing its digest, does not match it, or
+cannot be loaded is rebuilt. When compiling fails, or the cache cannot be used (not a directory,
+read-only, unsafe), the function falls back to CasADi's VM with a warning that says why.
 """
 
 from __future__ import annotations
@@ -37,11 +38,40 @@ CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-ma
 """Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them)."""
 
 
+class CompileError(RuntimeError):
+    """The C compiler failed (the message quotes its error output), or the cache cannot be used."""
+
+
+class CacheError(CompileError):
+    """The compile cache is not a private, writable directory: the functions run in CasADi's VM."""
+
+
+def _not_private(path: Path) -> str:
+    """Why ``path`` could be written by someone other than this user ('' when it cannot)."""
+    st = path.stat()
+    if st.st_uid != os.getuid():
+        return f"owned by uid {st.st_uid}, not by this user (uid {os.getuid()})"
+    if st.st_mode & 0o022:
+        return f"writable by others (mode {st.st_mode & 0o777:o})"
+    return ""
+
+
 def cache_dir() -> Path:
-    """Where compiled libraries live: $LEGGED_WAITER_CACHE, else ~/.cache/legged-waiter (mode 0700)."""
+    """Where compiled libraries live: $LEGGED_WAITER_CACHE, else ~/.cache/legged-waiter, created for
+    this user only (0700). A path that is not a directory, cannot be created, or is owned or writable
+    by another user raises :class:`CacheError` (the caller then runs CasADi's VM)."""
     root = os.environ.get("LEGGED_WAITER_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "legged-waiter")
     path = Path(root)
-    path.mkdir(parents=True, exist_ok=True, mode=0o700)
+    try:
+        path.mkdir(parents=True, exist_ok=True, mode=0o700)
+    except FileExistsError:
+        raise CacheError(f"the compile cache {path} is not a directory (set LEGGED_WAITER_CACHE to a directory)") from None
+    except OSError as exc:
+        raise CacheError(f"the compile cache {path} cannot be created ({exc.strerror})") from None
+    why = _not_private(path)
+    if why:
+        raise CacheError(f"the compile cache {path} is {why}, so a library in it could be replaced: not used "
+                         f"(chmod 700 it, or set LEGGED_WAITER_CACHE to a directory of your own)")
     return path
 
 
@@ -83,19 +113,17 @@ def daqp_link() -> tuple[str, ...]:
     return (f"-I{root / 'include'}", f"-L{root}", "-ldaqp", f"-Wl,-rpath,{root}")
 
 
-class CompileError(RuntimeError):
-    """The C compiler failed; the message quotes its error output."""
-
-
 def _digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def _verified(lib: Path) -> bool:
-    """The cached library exists and matches the digest recorded when it was installed."""
+    """The cached library and its digest are files only this user can write (in a directory only this
+    user can write, :func:`cache_dir`), and the library matches the digest recorded when it was installed."""
     stamp = lib.with_suffix(".sha256")
     try:
-        return lib.is_file() and stamp.is_file() and stamp.read_text().strip() == _digest(lib)
+        return (lib.is_file() and stamp.is_file() and not lib.is_symlink() and not stamp.is_symlink()
+                and not _not_private(lib) and not _not_private(stamp) and stamp.read_text().strip() == _digest(lib))
     except OSError:
         return False
 
@@ -137,7 +165,10 @@ def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = Tr
                 print(f"legged-waiter: compiling {f.name()} ({len(code) // 1024} kB of C; about a minute on a first start) "
                       f"into {lib.parent} (set LEGGED_WAITER_CACHE to move it); later runs load it from there",
                       file=sys.stderr, flush=True)
-            _install(cc, src, lib, link)
+            try:
+                _install(cc, src, lib, link)
+            except OSError as exc:  # a read-only or full cache
+                raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
     try:
         ext = ca.external(f.name(), str(lib))
     except RuntimeError:

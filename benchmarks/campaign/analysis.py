@@ -66,7 +66,23 @@ def load_runs(directory: str | Path) -> tuple[pd.DataFrame, dict]:
             raise WaiterError(f"{meta} is damaged (not valid JSON): run `waiter campaign ... --out {d}` again to rewrite it") from None
     if "success" in df:
         df["success"] = df["success"].astype(str).str.lower().eq("true")
+    for col in numeric_columns(df):
+        values = pd.to_numeric(df[col], errors="coerce")
+        bad = df[col].notna() & values.isna()
+        if bad.any():
+            i = int(np.flatnonzero(bad.to_numpy())[0])
+            raise WaiterError(f"{table}: column {col!r}, row {i + 1} (line {i + 2}) holds {df[col].iloc[i]!r}, not a number "
+                              "(the file was edited or damaged; `waiter campaign ... --out DIR` rebuilds it from runs/)")
+        df[col] = values
     return df, info
+
+
+def numeric_columns(df: pd.DataFrame) -> list[str]:
+    """The metric columns of a campaign table that hold numbers (every metric but status and error)."""
+    from .store import METRIC_COLUMNS
+
+    names = [c for c in METRIC_COLUMNS if c not in ("status", "success", "error")] + list(METRICS)
+    return [c for c in dict.fromkeys(names) if c in df]
 
 
 def active_factors(df: pd.DataFrame, info: dict) -> list[str]:

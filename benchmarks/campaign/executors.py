@@ -24,7 +24,7 @@ from multiprocessing.connection import wait
 from typing import Callable
 
 from .grid import RunSpec
-from .store import CampaignStore, failure_row, summary_row, write_json_atomic
+from .store import CampaignStore, directory_lock, failure_row, summary_row, write_json_atomic
 
 EXECUTORS = ("local", "ray")
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -86,6 +86,7 @@ def run_local(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Ca
         while pending or running:
             while pending and len(running) < jobs:
                 spec = pending.popleft()
+                store.save_config(spec)
                 proc = ctx.Process(target=_child, args=(spec, str(store.result_path(spec))), daemon=False)
                 proc.start()
                 running[proc.sentinel] = (proc, spec, time.monotonic())
@@ -129,6 +130,7 @@ def run_ray(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Call
         while queue or refs:
             while queue and len(refs) < limit:
                 spec = queue.popleft()
+                store.save_config(spec)
                 refs[remote.remote(spec)] = (spec, time.monotonic())
             done, _ = ray.wait(list(refs), num_returns=1, timeout=1.0)
             now = time.monotonic()
@@ -184,11 +186,15 @@ def run_campaign(
     for other in reuse:
         if not (Path(other) / "runs").is_dir():
             raise ParameterError("--reuse", other, "a campaign directory (one with a runs/ folder)")
+    with directory_lock(Path(out)):
+        return _run_locked(campaign, out, jobs, executor, address, export_qps, progress, reuse, overwrite, retry_failed)
+
+
+def _run_locked(campaign, out, jobs, executor, address, export_qps, progress, reuse, overwrite, retry_failed) -> CampaignStore:
     store = CampaignStore(out, campaign, overwrite=overwrite)
     specs = campaign.runs()
     for spec in specs:
         spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
-        store.save_config(spec)
     for other in reuse:
         store.adopt(Path(other), specs)
     todo = [s for s in specs if not store.done(s, retry_failed=retry_failed)]

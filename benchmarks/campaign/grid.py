@@ -42,6 +42,13 @@ CAMPAIGN_KEYS = {"name", "repetitions", "seed0", "base", "timeout_s", "descripti
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 """A campaign name is a directory name under the output root: letters, digits, '_', '.', '-'."""
 MAX_RUNS = 100_000
+LARGE_CAMPAIGN = 2_000
+"""A campaign of more runs than this (about 2.5 h on two cores for course runs) needs ``--yes``."""
+WALL_PER_SIM_S = 1.0 / 3.0
+"""Wall seconds per simulated second of one run (the default controller on a 2-core AMD EPYC runs
+3-4x real time), for a campaign's time estimate."""
+SETUP_PER_RUN_S = 4.0
+"""Wall seconds a run spends starting (imports, loading the compiled libraries, scene and plan)."""
 
 
 def flatten(values: dict, prefix: str = "") -> dict[str, Any]:
@@ -142,8 +149,9 @@ def resolve_campaign_path(name_or_path: str) -> Path:
     raise ConfigError(f"campaign {name_or_path!r} is neither a file nor a shipped campaign; shipped: {', '.join(names)}")
 
 
-def load_campaign(name_or_path: str, overrides: Iterable[str] = ()) -> Campaign:
-    """Parse and check a campaign file; ``overrides`` (``section.key=value``) apply to every run."""
+def load_campaign(name_or_path: str, overrides: Iterable[str] = (), *, large_ok: bool = False) -> Campaign:
+    """Parse and check a campaign file; ``overrides`` (``section.key=value``) apply to every run. A
+    campaign of more than :data:`LARGE_CAMPAIGN` runs needs ``large_ok`` (``--yes``)."""
     from ..config import parse_override
 
     path = resolve_campaign_path(name_or_path)
@@ -210,6 +218,27 @@ def load_campaign(name_or_path: str, overrides: Iterable[str] = ()) -> Campaign:
     n_runs = reps * max(1, len(variants)) * math.prod(len(v) for v in axes.values())
     if n_runs > MAX_RUNS:
         raise ConfigError(f"{path}: the campaign has {n_runs} runs; at most {MAX_RUNS} are allowed")
+    if n_runs > LARGE_CAMPAIGN and not large_ok:
+        raise ConfigError(f"{path}: the campaign has {n_runs} runs, more than {LARGE_CAMPAIGN}: pass --yes to run it "
+                          "(--dry-run prints its plan and an estimate of its time, and writes nothing)")
     camp = Campaign(name, path, axes, variants, reps, seed0, base, float(timeout), str(head.get("description", "")), list(overrides))
     camp.runs()  # resolves and validates every run's config now, before anything starts
     return camp
+
+
+def estimate_wall_s(specs: list[RunSpec], jobs: int) -> float:
+    """A rough wall time of ``specs`` on ``jobs`` parallel workers (s): each run's simulated length
+    (``scenario.duration``, or its scenario's own: the path at the cruise speed with the ramps, the
+    start delay and 2 s; stand 5 s) at :data:`WALL_PER_SIM_S`, plus :data:`SETUP_PER_RUN_S`."""
+    total = 0.0
+    for spec in specs:
+        sc, pl = spec.config["scenario"], spec.config["planner"]
+        if sc["duration"] > 0:
+            sim = sc["duration"]
+        elif sc["name"] == "stand":
+            sim = 5.0
+        else:
+            length = sc["walk_length"] if sc["name"] == "walk" and sc["walk_length"] > 0 else 3.4
+            sim = length / pl["speed"] + pl["ramp"] + pl["start_delay"] + 2.0
+        total += sim * WALL_PER_SIM_S + SETUP_PER_RUN_S
+    return total / max(1, min(jobs, len(specs)))

@@ -4,7 +4,9 @@ A finished run is one JSON file ``runs/<id>.json``, written atomically by the pr
 ``runs.csv`` is rebuilt from those files (atomically) after every run. So a campaign killed at any
 moment (even ``kill -9``) loses at most the runs in flight, and running it again does only the runs
 without a file, or whose file was made by other code (the row's ``code_digest``), or whose file is
-damaged (named in a warning, then redone): no duplicate, torn or lost rows. A run that raises,
+damaged (named in a warning, then redone): no duplicate, torn or lost rows. One process at a time
+uses a directory (an advisory lock, ``.lock``), and a directory holds one campaign: another one
+(a different base, ``--set``, axes, variants, repetitions or seeds) is refused, naming what differs. A run that raises,
 crashes or times out is a row whose ``status`` says so (``error``, ``crashed``, ``timeout_wall``)
 and whose ``error`` says why; ``retry_failed`` redoes those. A directory that holds another
 campaign is refused unless ``overwrite`` is given.
@@ -12,6 +14,7 @@ campaign is refused unless ``overwrite`` is given.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import functools
 import hashlib
@@ -163,10 +166,10 @@ class CampaignStore:
         meta = self.dir / "campaign.json"
         if meta.is_file() and not overwrite:
             other = _read_meta(meta)
-            if other is not None and (other.get("name") != campaign.name or other.get("axes") != campaign.axes
-                                      or other.get("variants") != campaign.variants):
-                raise StoreError(f"{self.dir} holds campaign {other.get('name')!r}, not {campaign.name!r} with these axes"
-                                 f" and variants: choose another --out, or pass --overwrite to replace its table")
+            differ = [] if other is None else _identity_differences(other, campaign.to_dict())
+            if differ:
+                raise StoreError(f"{self.dir} holds campaign {other.get('name')!r} with a different {', '.join(differ)} than this one "
+                                 f"({campaign.name!r}): choose another --out, or pass --overwrite to replace its table")
         self.runs_dir = self.dir / "runs"
         self.runs_dir.mkdir(parents=True, exist_ok=True)
         (self.dir / "configs").mkdir(exist_ok=True)
@@ -187,9 +190,20 @@ class CampaignStore:
         return not (retry_failed and result["row"].get("status") in RUN_FAILURES)
 
     def save_config(self, spec: RunSpec) -> None:
+        """Store the run's config as ``configs/<id>.json`` (lazily, when the run starts); a stored one
+        whose content is not its id (edited, damaged) is named and written again."""
+        from ..config import config_digest
+
         p = self.dir / "configs" / f"{spec.run_id}.json"
-        if not p.exists():
-            write_json_atomic(p, spec.config)
+        if p.exists():
+            try:
+                if config_digest(json.loads(p.read_text())) == spec.run_id:
+                    return
+            except (OSError, ValueError, TypeError, AttributeError):
+                pass
+            print(f"waiter: warning: {p} does not hold the config of run {spec.run_id} (edited or damaged); it is written again",
+                  file=sys.stderr)
+        write_json_atomic(p, spec.config)
 
     def record(self, spec: RunSpec, row: dict, extra: dict | None = None) -> None:
         """Store a run's row unless its process already did (first write wins)."""
@@ -210,6 +224,7 @@ class CampaignStore:
             row = summary_row(spec, {})  # this campaign's index, variant and swept columns, in order
             row.update({k: v for k, v in src_row.items() if k not in ("run_index", "variant", *spec.swept)})
             write_json_atomic(self.result_path(spec), {"row": row, **src, "reused_from": str(other)})
+            self.save_config(spec)
             n += 1
         return n
 
@@ -234,6 +249,45 @@ class CampaignStore:
             for r in rows:
                 w.writerow({k: _csv_value(r.get(k, "")) for k in columns})
         return path
+
+
+IDENTITY = ("name", "base", "overrides", "axes", "variants", "repetitions", "seed0")
+"""What decides a campaign's rows (with the code, which each row's ``code_digest`` records): another
+campaign into a directory differs in one of these."""
+LOCK_FILE = ".lock"
+
+
+def _identity_differences(stored: dict, current: dict) -> list[str]:
+    """The identity fields in which a stored ``campaign.json`` differs from ``current`` (compared as JSON)."""
+    now = json.loads(json.dumps(current, default=_json_default))
+    return [k for k in IDENTITY if k in stored and stored.get(k) != now.get(k)] + \
+        [k for k in ("name", "axes", "variants") if k not in stored]
+
+
+@contextlib.contextmanager
+def directory_lock(directory: Path):
+    """An advisory lock on ``directory/.lock``, held while this process runs a campaign there (the
+    system releases it when the process ends, however it ends): a second campaign process into the
+    same directory is refused, naming the process that holds it."""
+    import fcntl
+    import os
+    import socket
+    import time
+
+    directory.mkdir(parents=True, exist_ok=True)
+    with open(directory / LOCK_FILE, "a+") as fh:
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.seek(0)
+            holder = fh.read().strip() or "another process"
+            raise StoreError(f"{directory} is in use by {holder}: one campaign process per directory; wait for it to "
+                             "end, or choose another --out") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()} on {socket.gethostname()} since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+        fh.flush()
+        yield
 
 
 def _read_meta(path: Path) -> dict | None:

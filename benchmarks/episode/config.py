@@ -11,6 +11,9 @@ from robots.scenes import SCENES
 
 MAX_DURATION_S = 600.0
 """The longest episode a config may ask for (s of simulated time): ten times the course."""
+MIN_TIMESTEP_S = 1e-5
+"""The shortest physics step a config may ask for (s): 100 steps per 1 kHz control tick (a course
+run is then about 50 minutes; below it a run would take hours)."""
 MAX_WALK_LENGTH_M = 20.0
 """The longest ``walk`` a config may ask for (m)."""
 
@@ -90,8 +93,8 @@ class SimConfig:
 
     def validate(self) -> "SimConfig":
         require_positive("sim.timestep", self.timestep)
-        if self.timestep > 0.01:
-            raise ParameterError("sim.timestep", self.timestep, "a time step in (0, 0.01] s")
+        if not MIN_TIMESTEP_S <= self.timestep <= 0.01:
+            raise ParameterError("sim.timestep", self.timestep, f"a time step in [{MIN_TIMESTEP_S:g}, 0.01] s")
         require_positive("sim.ground_friction", self.ground_friction)
         if (len(self.push_force) != 3
                 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in self.push_force)):

@@ -60,6 +60,7 @@ def custom_controller(path: str, robot: Robot, cfg: "Config") -> Controller:
     """The controller ``module:factory`` names (``controller.custom``): ``factory(robot, cfg)`` returns
     an object with the :class:`~wbc.controller.Controller` protocol (``reset``, ``step``)."""
     import importlib
+    import inspect
 
     from robots.errors import WaiterError
 
@@ -69,6 +70,10 @@ def custom_controller(path: str, robot: Robot, cfg: "Config") -> Controller:
     except (ImportError, AttributeError, ValueError) as exc:
         raise WaiterError(f"controller.custom = {path!r}: cannot import it ({type(exc).__name__}: {exc}); "
                           "expected 'package.module:factory', importable here") from None
+    try:
+        inspect.signature(factory).bind(robot, cfg)
+    except (TypeError, ValueError) as exc:
+        raise WaiterError(f"controller.custom = {path!r} is not a factory(robot, cfg) ({exc}): it is not called") from None
     ctrl = factory(robot, cfg)
     if not (callable(getattr(ctrl, "reset", None)) and callable(getattr(ctrl, "step", None))):
         raise WaiterError(f"controller.custom = {path!r} returned {type(ctrl).__name__}, which has no reset() and step()")
@@ -229,8 +234,11 @@ class Episode:
             print(file=sys.stderr)
         result = self.summarise(wall_s, interrupted)
         if log_path:
-            save_log(result.log, log_path)
-            result["log_path"] = str(log_path)
+            try:
+                save_log(result.log, log_path)
+                result["log_path"] = str(log_path)
+            except OSError as exc:  # a full disk, an I/O error: the summary is still returned (and printed)
+                result["log_error"] = f"{log_path}: {exc.strerror or exc}"
         if not keep_log:
             result.log = None
         for h in self.hooks:

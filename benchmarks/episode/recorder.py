@@ -28,6 +28,7 @@ from them at the end.
 
 from __future__ import annotations
 
+import zipfile
 from pathlib import Path
 
 import mujoco
@@ -170,9 +171,27 @@ def save_log(log: dict, path: str | Path) -> Path:
 
 
 def load_log(path: str | Path) -> dict:
-    """Read a log written by :func:`save_log` (scalars come back as 0-d arrays or Python values)."""
-    with np.load(path, allow_pickle=False) as z:
-        out = {k: z[k] for k in z.files}
+    """Read a log written by :func:`save_log` (scalars come back as 0-d arrays or Python values); a
+    file that is not one raises :class:`~robots.errors.WaiterError` naming it."""
+    from robots.errors import WaiterError
+
+    expected = "expected the .npz archive that `waiter run --log` writes"
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4)
+    except FileNotFoundError:
+        raise WaiterError(f"run log {str(path)!r} does not exist") from None
+    except OSError as exc:
+        raise WaiterError(f"run log {str(path)!r} cannot be read ({exc.strerror})") from None
+    if head != b"PK\x03\x04":  # every .npz is a zip archive
+        raise WaiterError(f"{str(path)!r} is not a run log ({expected}; it starts with {head!r})")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            out = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise WaiterError(f"{str(path)!r} is not a readable run log ({expected}): {type(exc).__name__}: {exc}") from None
+    if "t" not in out:
+        raise WaiterError(f"{str(path)!r} is an .npz archive but not a run log (no 't' array; it has {sorted(out)[:5]})")
     for k, v in list(out.items()):
         if v.ndim == 0:
             out[k] = v.item()
