@@ -287,13 +287,37 @@ def cmd_robot(args) -> int:
             print(f"ok: {desc.name}: {r.mass:.3f} kg, {r.nj} joints ({len(desc.leg_joints)} legs, {len(desc.arm.joints)} arm), "
                   f"feet {', '.join(desc.foot_frames)}, tray {desc.tray.site}; the course's lintel at {desc.lintel_height:.3f} m")
         return EXIT_OK if not problems else EXIT_FAILED
-    from robots.urdf_import import import_description
+    from robots.urdf_import import PACKAGE_PREFIX, import_description, resolve_urdf
 
     target = Path(args.target)
+    if target.suffix == ".urdf" or args.target.startswith(PACKAGE_PREFIX):
+        return _import_bare_urdf(resolve_urdf(args.target), args, args.target if args.target.startswith(PACKAGE_PREFIX) else None)
+    if args.tray_link:
+        raise WaiterError("waiter robot import: --tray-link is for a bare URDF; a description names its tray link in [import]")
     desc = load_description(target) if target.suffix == ".toml" else find_description(args.target)
     out = output_dir(args.out, "--out")
     path = import_description(desc, out / desc.model.name if out is not None else None)
     print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _import_bare_urdf(urdf: Path, args, source: str | None) -> int:
+    """A draft description (legs, feet, arm, locks from the URDF's tree; TODOs for the rest) and its MJCF."""
+    from robots.description import load_description
+    from robots.urdf_draft import draft_description
+    from robots.urdf_import import import_description
+
+    if not args.tray_link:
+        raise WaiterError(f"waiter robot import {args.target}: a bare URDF needs --tray-link LINK (the link the tray is fixed to)")
+    out = output_dir(args.out or ".", "--out")
+    name, text = draft_description(urdf, args.tray_link, out, source)
+    desc_path = out / f"{name}.toml"
+    if desc_path.exists():
+        raise WaiterError(f"{desc_path} exists (a description, perhaps edited): remove it or choose another --out")
+    write_text_atomic(desc_path, text)
+    model = import_description(load_description(desc_path))
+    print(f"wrote {desc_path} (a draft: fill in its TODOs) and {model}")
+    print(f"next: waiter robot check {desc_path}")
     return EXIT_OK
 
 
@@ -308,7 +332,8 @@ EXAMPLES = {
     "plot": ["waiter plot results/paper"],
     "export-c": ["waiter export-c --out build/wbc_c"],
     "robot": ["waiter robot list", "waiter robot check b1_z1", "waiter robot check my_robot.toml",
-              "waiter robot import robots/models/b1_z1.toml --out build/models   # URDF -> MJCF from its [import] table"],
+              "waiter robot import robots/models/b1_z1.toml --out build/models   # URDF -> MJCF from its [import] table",
+              "waiter robot import my_robot.urdf --tray-link wrist_link --out my_robot/   # a draft description + its MJCF"],
 }
 
 
@@ -388,7 +413,9 @@ def build_parser() -> argparse.ArgumentParser:
     rb = add("robot", "robot descriptions: list the shipped robots, check a description, import a URDF into MJCF")
     rb.add_argument("action", choices=("list", "check", "import"))
     rb.add_argument("target", nargs="?", help="a description file (robot.toml) or a shipped robot's name")
-    rb.add_argument("--out", metavar="DIR", help="import: write the MJCF into DIR (default: the description's model path)")
+    rb.add_argument("--out", metavar="DIR", help="import: write the MJCF into DIR (default: the description's model path; "
+                    "a bare URDF: the draft description and its MJCF, default the current directory)")
+    rb.add_argument("--tray-link", metavar="LINK", help="import of a bare URDF: the link the tray is fixed to")
     rb.set_defaults(func=cmd_robot)
     for name, (_, help_) in TOOLS.items():
         t = sub.add_parser(name, help=help_, description=f"{help_}; `waiter {name} --help` lists its options", add_help=False)

@@ -249,3 +249,29 @@ def test_symbolic_terms_of_imported_robots_equal_pinocchio(name):
             if block == "M":
                 a, b = np.triu(a), np.triu(b)
             assert np.allclose(a, b, rtol=0, atol=1e-8), block
+
+
+@pytest.mark.parametrize("name", IMPORTED)
+def test_a_bare_urdf_drafts_the_description_its_author_wrote(tmp_path, name):
+    """`waiter robot import URDF --tray-link L`: the legs (order, joints, feet), the arm and the locked
+    joints read from the URDF's tree are those of the hand-written shipped description; the draft's
+    MJCF loads, and the check names what is left to fill in (the start)."""
+    import subprocess
+    import sys
+
+    shipped = Robot(name).description
+    res = subprocess.run([sys.executable, "-m", "benchmarks", "robot", "import", shipped.imports["urdf"],
+                          "--tray-link", shipped.imports["tray_link"], "--out", str(tmp_path)], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    (draft_path,) = tmp_path.glob("*.toml")
+    draft = load_description(draft_path)
+    assert [(leg.joints, leg.foot_frame, leg.foot_geom) for leg in draft.legs] == \
+        [(leg.joints, leg.foot_frame, leg.foot_geom) for leg in shipped.legs]
+    assert draft.arm.joints == shipped.arm.joints
+    assert draft.imports.get("lock", {}) == shipped.imports.get("lock", {})
+    assert draft.imports["urdf"] == shipped.imports["urdf"] and draft.model.is_file()
+    _, problems = check_robot(draft_path)
+    assert len(problems) == 1 and problems[0].startswith("start: arm start: cannot place the object"), problems
+    again = subprocess.run([sys.executable, "-m", "benchmarks", "robot", "import", shipped.imports["urdf"],
+                            "--tray-link", shipped.imports["tray_link"], "--out", str(tmp_path)], capture_output=True, text=True)
+    assert again.returncode == 2 and "exists" in again.stderr  # an edited draft is never overwritten
