@@ -85,7 +85,9 @@ def cmd_config(args) -> int:
 def refuse_custom_from_files(customs: set[str], args) -> None:
     """A ``controller.custom`` that a file names (not ``--set`` on this command line) is imported and
     run only with ``--allow-custom``: a config shared with you cannot run code unasked."""
-    typed = {s.partition("=")[2].strip().strip("'\"") for s in args.set or [] if s.replace(" ", "").startswith("controller.custom=")}
+    from .config import parse_override
+
+    typed = {parse_override(s).get("controller", {}).get("custom") for s in args.set or []}
     unasked = sorted(c for c in customs if c and c not in typed)
     if unasked and not args.allow_custom:
         raise WaiterError(f"{args.config} names controller.custom = {unasked[0]!r}: importing it runs that module's code; "
@@ -138,6 +140,7 @@ DRY_RUN_SAMPLE = 5
 
 def cmd_campaign(args) -> int:
     from .campaign import load_campaign, run_campaign
+    from .campaign.executors import default_jobs
     from .campaign.grid import estimate_wall_s
 
     camp = load_campaign(args.config, args.set or [], large_ok=args.yes or args.dry_run)
@@ -149,7 +152,7 @@ def cmd_campaign(args) -> int:
         raise WaiterError(f"--out {out!r} is a file; expected a directory")
     specs = camp.runs()
     refuse_custom_from_files({spec.config["controller"]["custom"] for spec in specs}, args)
-    jobs = args.jobs or os.cpu_count() or 1
+    jobs = args.jobs or default_jobs()
     est = estimate_wall_s(specs, jobs)
     est_text = f"{est / 3600.0:.1f} h" if est >= 3600 else f"{max(1, round(est / 60.0))} min"
     print(f"campaign {camp.name}: {len(specs)} runs into {out}, about {est_text} with --jobs {jobs} (a rough estimate from "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import mujoco
 import numpy as np
 import pinocchio as pin

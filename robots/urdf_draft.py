@@ -15,6 +15,7 @@ What the URDF's tree says is filled in; what it cannot say is marked ``TODO`` fo
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import xml.etree.ElementTree as ET
@@ -84,22 +85,20 @@ def draft_description(urdf: str | Path, tray_link: str, out_dir: str | Path, sou
     if len(legs) != 4:
         raise ImportError_(f"{urdf}: found {len(legs)} legs (chains of three moving joints to a leaf link), not four: "
                            f"{[list(j) for j in legs] or 'none'}")
+    joint = {j.get("name"): j for j in parent_joint.values()}
     quadrant = {}
     for joints, leaf in legs.items():
-        hip = _pose_at_zero(parent_joint[_child_of(joints[0], parent_joint)], parent_joint)[:3, 3]
+        hip = _pose_at_zero(joint[joints[0]], parent_joint)[:3, 3]
         key = ("f" if hip[0] > 0 else "b") + ("l" if hip[1] > 0 else "r")
         if key in quadrant:
             raise ImportError_(f"{urdf}: two legs ({list(quadrant[key][0])}, {list(joints)}) have their hips on the same side "
                                "(+x front, +y left in the root link's frame): order the legs in the description by hand")
         quadrant[key] = (joints, leaf)
-    moving_all = [j.get("name") for j in parent_joint.values() if j.get("type") in MOVING]
     leg_joints = {j for joints in legs for j in joints}
-    lock = [j for j in moving_all if j not in leg_joints and j not in arm]
+    lock = [n for n, j in joint.items() if j.get("type") in MOVING and n not in leg_joints and n not in arm]
     ik = [arm[1], arm[2], arm[4]] if len(arm) >= 5 else arm[:3]
     rel = source or os.path.relpath(urdf.resolve(), Path(out_dir).resolve())
-
-    def q(s: str) -> str:
-        return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    q = json.dumps  # a JSON string is a TOML basic string
 
     lines = [f"# A draft description of {urdf.name}, written by `waiter robot import`: fill in the TODOs, then run",
              f"# `waiter robot check {name}.toml`; after a change of [import], `waiter robot import {name}.toml` rewrites the MJCF.",
@@ -119,10 +118,6 @@ def draft_description(urdf: str | Path, tray_link: str, out_dir: str | Path, sou
     if lock:
         lines.append("lock = { " + ", ".join(f"{q(j)} = 0.0" for j in lock) + " }   # neither a leg's nor the arm's")
     return name, "\n".join(lines) + "\n"
-
-
-def _child_of(joint: str, parent_joint: dict) -> str:
-    return next(c for c, j in parent_joint.items() if j.get("name") == joint)
 
 
 def _pose_at_zero(joint: ET.Element, parent_joint: dict) -> np.ndarray:

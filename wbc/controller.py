@@ -33,7 +33,7 @@ from .gains import gain_scale
 from .observer import MomentumObserver
 from .params import Params
 from .qp_builder import QPBuilder, VariableLayout
-from .references import CONTACTS, REFERENCES, ContactState, References
+from .references import CONTACTS, N_FEET, REFERENCES, ContactState, References
 from .robot_terms import TermVector, make_robot_terms
 from .solvers import QPData, Solution, SolverAdapter, make_solver
 from .solvers.casadi_conic import conic_options
@@ -111,7 +111,7 @@ class WholeBodyController:
         exact = cfg.cone == "exact"
         self.gain_scale = gain_scale(robot)
         self.terms = terms if terms is not None else make_robot_terms(robot, cfg.terms, cfg.codegen)
-        self.layout = VariableLayout(nv=robot.nv, n_feet=4, n_tray=4, cols=columns_per_contact(cfg.cone, cfg.cone_edges))
+        self.layout = VariableLayout(nv=robot.nv, n_feet=N_FEET, n_tray=4, cols=columns_per_contact(cfg.cone, cfg.cone_edges))
         builder = QPBuilder(self.layout)
         sym = Symbols(builder, robot)
         self.observer = MomentumObserver(cfg.observer_gain, self.dt) if cfg.observer else None

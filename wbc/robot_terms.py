@@ -69,7 +69,6 @@ class TermVector:
 
     def __init__(self, nv: int) -> None:
         self.layout = term_layout(nv)
-        self.shapes, self.offsets = self.layout.shapes, self.layout.offsets
         self.vector = np.zeros(self.layout.size)
         for name in self.layout:
             setattr(self, name, self.layout.matrix(self.vector, name))

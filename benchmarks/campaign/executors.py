@@ -154,6 +154,11 @@ def run_ray(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Call
             ray.shutdown()
 
 
+def default_jobs() -> int:
+    """Parallel runs when ``--jobs`` is not given: one per core."""
+    return os.cpu_count() or 1
+
+
 def run_campaign(
     campaign,
     out: str,
@@ -178,7 +183,7 @@ def run_campaign(
 
     if executor not in EXECUTORS:
         raise UnknownNameError("--executor", executor, EXECUTORS)
-    jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    jobs = default_jobs() if jobs is None else jobs
     if not isinstance(jobs, int) or jobs < 1:
         raise ParameterError("--jobs", jobs, "an integer >= 1")
     if not isinstance(export_qps, int) or export_qps < 0:
@@ -187,42 +192,38 @@ def run_campaign(
         if not (Path(other) / "runs").is_dir():
             raise ParameterError("--reuse", other, "a campaign directory (one with a runs/ folder)")
     with directory_lock(Path(out)):
-        return _run_locked(campaign, out, jobs, executor, address, export_qps, progress, reuse, overwrite, retry_failed)
-
-
-def _run_locked(campaign, out, jobs, executor, address, export_qps, progress, reuse, overwrite, retry_failed) -> CampaignStore:
-    store = CampaignStore(out, campaign, overwrite=overwrite)
-    specs = campaign.runs()
-    for spec in specs:
-        spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
-    for other in reuse:
-        store.adopt(Path(other), specs)
-    todo = [s for s in specs if not store.done(s, retry_failed=retry_failed)]
-    for spec in todo:  # a run to redo: its old result goes, so the worker's write is the one kept
-        store.result_path(spec).unlink(missing_ok=True)
-    store.write_table(specs)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc=campaign.name, unit="run", dynamic_ncols=True)
-    failed = 0
-
-    def on_done(spec: RunSpec, row: dict) -> None:
-        nonlocal failed
-        failed += not row.get("success", False)
+        store = CampaignStore(out, campaign, overwrite=overwrite)
+        specs = campaign.runs()
+        for spec in specs:
+            spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
+        for other in reuse:
+            store.adopt(Path(other), specs)
+        todo = [s for s in specs if not store.done(s, retry_failed=retry_failed)]
+        for spec in todo:  # a run to redo: its old result goes, so the worker's write is the one kept
+            store.result_path(spec).unlink(missing_ok=True)
         store.write_table(specs)
-        if bar is not None:
-            bar.set_postfix(failed=failed, last=row.get("status", "?"))
-            bar.update(1)
+        bar = None
+        if progress:
+            from tqdm import tqdm
 
-    try:
-        if executor == "local":
-            run_local(store, todo, jobs, on_done)
-        else:
-            run_ray(store, todo, jobs, on_done, address)
-    finally:
-        if bar is not None:
-            bar.close()
-    store.write_table(specs)
-    return store
+            bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc=campaign.name, unit="run", dynamic_ncols=True)
+        failed = 0
+
+        def on_done(spec: RunSpec, row: dict) -> None:
+            nonlocal failed
+            failed += not row.get("success", False)
+            store.write_table(specs)
+            if bar is not None:
+                bar.set_postfix(failed=failed, last=row.get("status", "?"))
+                bar.update(1)
+
+        try:
+            if executor == "local":
+                run_local(store, todo, jobs, on_done)
+            else:
+                run_ray(store, todo, jobs, on_done, address)
+        finally:
+            if bar is not None:
+                bar.close()
+        store.write_table(specs)
+        return store

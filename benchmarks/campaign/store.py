@@ -260,8 +260,7 @@ LOCK_FILE = ".lock"
 def _identity_differences(stored: dict, current: dict) -> list[str]:
     """The identity fields in which a stored ``campaign.json`` differs from ``current`` (compared as JSON)."""
     now = json.loads(json.dumps(current, default=_json_default))
-    return [k for k in IDENTITY if k in stored and stored.get(k) != now.get(k)] + \
-        [k for k in ("name", "axes", "variants") if k not in stored]
+    return [k for k in IDENTITY if k in stored and stored[k] != now.get(k)]  # a key older files lack is not compared
 
 
 @contextlib.contextmanager
