@@ -1,6 +1,6 @@
 """Writing a result file atomically: beside its target, flushed to disk, then renamed over it.
 
-A kill while writing leaves the previous file or the new one, never a torn one (README, Reliability).
+A kill while writing leaves the previous file or the new one, never a torn one (docs/reliability.md).
 """
 
 from __future__ import annotations

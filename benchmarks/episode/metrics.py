@@ -1,7 +1,7 @@
 """Episode metrics (paper V.B) and the episode status, computed from a run log by one function.
 
 :func:`compute_metrics` reads only the log's arrays and scalars (see :mod:`benchmarks.episode.recorder` and
-the README), so anyone can recompute a summary from a saved ``.npz`` log.
+docs/usage.md), so anyone can recompute a summary from a saved ``.npz`` log.
 
 - R: the time average of 1/H, H = (1/lambda) sum_i 1/((theta - alpha_i)(theta + alpha_i)),
   theta = atan(mu) of the true cone, alpha_i the angle between the tray normal and force i. A tick
