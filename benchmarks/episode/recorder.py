@@ -36,7 +36,7 @@ import numpy as np
 
 from robots.state import matrices_to_quat_wxyz, quat_wxyz_to_matrices
 
-from wbc.references import REFERENCES, TIME_ONLY
+from wbc.references import N_FEET, REFERENCES, TIME_ONLY
 
 from ..atomic import atomic_open
 
@@ -56,7 +56,8 @@ class RunLog:
         nj = nv - 6
         shapes = {
             "t": (), "qpos": (m.nq,), "qvel": (m.nv,), "q": (nq,), "v": (nv,), "tray_pos": (3,), "tray_mat": (9,),
-            "com_pos": (3,), "feet_pos": (4, 3), "refs": (TIME_ONLY.stop - TIME_ONLY.start,), "tray_forces_qp": (4, 3), "ground_forces_qp": (4, 3),
+            "com_pos": (3,), "feet_pos": (N_FEET, 3), "refs": (TIME_ONLY.stop - TIME_ONLY.start,), "tray_forces_qp": (4, 3),
+            "ground_forces_qp": (N_FEET, 3),
             "tau": (nj,), "observer_base_force": (3,), "object_qacc": (6,), "object_mat": (9,),
             "tray_sensor": (m.sensor_dim[_sensor_id(m, "tray_contact")],), "tray_pos_after": (3,), "tray_mat_after": (9,),
             "object_pos_after": (3,), **{f"{k}_us": () for k in TIMINGS},
