@@ -58,9 +58,22 @@ def allowed_height(course: Course, y: np.ndarray, side: float, clearance: float,
     return zmax
 
 
+_BANDS: dict[bytes, np.ndarray] = {}
+"""Relaxed bands computed in this process, by their inputs (a campaign's warmed worker server
+computes each of its courses' bands once; the runs forked from it find them here)."""
+
+
 def relax_band(y: np.ndarray, z_nom: float, zmax: np.ndarray, iters: int = 20000, rho0: float = 0.08,
                eta: float = 1e-5, k_att: float = 4.0, k_smooth: float = 300.0) -> np.ndarray:
-    """Gradient descent of the elastic band in the potential; endpoints fixed at z_nom."""
+    """Gradient descent of the elastic band in the potential; endpoints fixed at z_nom (the same
+    inputs give the same band: computed once per process)."""
+    key = np.asarray(zmax, float).tobytes() + np.array([z_nom, iters, rho0, eta, k_att, k_smooth], float).tobytes()
+    if key not in _BANDS:
+        _BANDS[key] = _relax_band(np.asarray(zmax, float), z_nom, iters, rho0, eta, k_att, k_smooth)
+    return _BANDS[key].copy()
+
+
+def _relax_band(zmax: np.ndarray, z_nom: float, iters: int, rho0: float, eta: float, k_att: float, k_smooth: float) -> np.ndarray:
     z = np.minimum(z_nom, np.where(np.isfinite(zmax), zmax - 0.5 * rho0, z_nom))
     for _ in range(iters):
         rho = np.where(np.isfinite(zmax), zmax - z, np.inf)

@@ -94,9 +94,10 @@ def test_ctrl_c_keeps_the_summary_and_log_of_what_ran(tmp_path):
     assert len(log["t"]) == round(s["sim_time_s"] / 1e-3)
 
 
-def _children(pid: int) -> set[int]:
+def _descendants(pid: int) -> set[int]:
     out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True, text=True).stdout
-    return {int(x) for x in out.split()}
+    children = {int(x) for x in out.split()}
+    return children.union(*(_descendants(c) for c in children))
 
 
 def _alive(pid: int) -> bool:
@@ -110,16 +111,18 @@ def _alive(pid: int) -> bool:
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc")
 def test_campaign_workers_end_with_their_parent(tmp_path):
+    """The run processes (forked from the campaign's worker server) and the server itself end when
+    the campaign's process is killed without a chance to clean up."""
     proc = subprocess.Popen([sys.executable, "-m", "benchmarks", "campaign", "quick", "--jobs", "2", "--quiet", "--out", str(tmp_path)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
     workers: set[int] = set()
     while time.monotonic() < deadline:
-        workers = {c for c in _children(proc.pid) if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text(errors="replace")}
-        if len(workers) >= 2:
+        workers = _descendants(proc.pid)
+        if len(workers) >= 3:  # the server and two runs (or, without fork, two spawned runs)
             break
         time.sleep(0.2)
-    assert workers, "no worker started"
+    assert len(workers) >= 2, "no worker started"
     proc.kill()  # the parent only, not its process group
     proc.wait()
     deadline = time.monotonic() + 30

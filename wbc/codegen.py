@@ -24,6 +24,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import warnings
 from pathlib import Path
@@ -34,8 +35,10 @@ import numpy as np
 from robots.errors import UnknownNameError
 
 MODES = ("auto", "jit", "vm")
-CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-math-errno").split())
-"""Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them)."""
+CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O1 -fPIC -shared -fno-math-errno").split())
+"""Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them). ``-O1``: these
+functions are long straight-line code, which -O2 compiles 1.6x slower (a first start) and runs no
+faster; neither contracts floating-point operations, so both give the same bits."""
 
 
 class CompileError(RuntimeError):
@@ -162,7 +165,7 @@ def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = Tr
         cached = _verified(lib)
         if not cached:
             if notice:
-                print(f"legged-waiter: compiling {f.name()} ({len(code) // 1024} kB of C; about a minute on a first start) "
+                print(f"legged-waiter: compiling {f.name()} ({len(code) // 1024} kB of C; seconds, once) "
                       f"into {lib.parent} (set LEGGED_WAITER_CACHE to move it); later runs load it from there",
                       file=sys.stderr, flush=True)
             try:
@@ -190,21 +193,18 @@ class BufferedFunction:
     """
 
     def __init__(self, f: ca.Function, mode: str = "auto", *, inputs: list | None = None, outputs: list | None = None,
-                 link: tuple[str, ...] = ()) -> None:
-        mode = resolve_mode(mode)
+                 link: tuple[str, ...] = (), background: bool = False) -> None:
+        self._source, self._link = f, link
+        self.mode = resolve_mode(mode)
         self.compile_time_s = 0.0
         self.cache_hit = False
         self.fallback_reason = ""
-        if mode == "jit":
-            try:
-                self.f, self.compile_time_s, self.cache_hit = compile_cached(f, link)
-            except CompileError as exc:
-                warnings.warn(f"{exc}; evaluating {f.name()} in CasADi's VM instead (slower)", RuntimeWarning, stacklevel=2)
-                self.fallback_reason = str(exc)
-                mode, self.f = "vm", f
+        self._compiling: threading.Thread | None = None
+        if self.mode == "jit" and background:  # compile beside the caller's other set-up; bound at the first use
+            self._compiling = threading.Thread(target=self._compile, name=f"compile {f.name()}", daemon=True)
+            self._compiling.start()
         else:
-            self.f = f
-        self.mode = mode
+            self._compile()
         self.inputs = list(inputs) if inputs is not None else [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
         for i, a in enumerate(self.inputs):
             if a.size != f.nnz_in(i) or a.dtype != np.float64 or not a.flags.c_contiguous:
@@ -219,6 +219,23 @@ class BufferedFunction:
         self.outputs = [b if f.size2_out(i) == 1 else b.reshape(f.size2_out(i), f.size1_out(i)).T
                         for i, b in enumerate(self._out_buffers)]
         self.names_out = [f.name_out(i) for i in range(f.n_out())]
+        if self._compiling is None:
+            self._bind_buffers()
+
+    def _compile(self) -> None:
+        """``self.f``: the compiled library's function (JIT), or the symbolic one in CasADi's VM."""
+        f = self._source
+        if self.mode != "jit":
+            self.f = f
+            return
+        try:
+            self.f, self.compile_time_s, self.cache_hit = compile_cached(f, self._link)
+        except CompileError as exc:
+            warnings.warn(f"{exc}; evaluating {f.name()} in CasADi's VM instead (slower)", RuntimeWarning, stacklevel=3)
+            self.fallback_reason = str(exc)
+            self.mode, self.f = "vm", f
+
+    def _bind_buffers(self) -> None:
         self._buf, self._trigger = self.f.buffer()
         for i, a in enumerate(self.inputs):
             if a.size:
@@ -228,7 +245,16 @@ class BufferedFunction:
                 self._buf.set_res(i, memoryview(b))
         self._ret = self._buf.ret
 
+    def wait(self) -> None:
+        """Finish a background compile and bind the buffers (done by the first call otherwise)."""
+        if self._compiling is not None:
+            self._compiling.join()
+            self._compiling = None
+            self._bind_buffers()
+
     def __call__(self) -> int:
+        if self._compiling is not None:
+            self.wait()
         self._trigger()
         return self._ret()
 

@@ -146,7 +146,7 @@ class WholeBodyController:
             self.function = builder.qp_function()
             self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p])
         self._x = np.zeros(self.layout.size)
-        self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x])
+        self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x], background=True)
         self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
         self._p_refs = self.params.span(REFERENCES)

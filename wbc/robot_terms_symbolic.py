@@ -24,8 +24,10 @@ classical accelerations are formed from the link's LOCAL quantities.
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import logging
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -200,18 +202,41 @@ def mass_matrix_rate(M: ca.SX, q: ca.SX, v: ca.SX) -> ca.SX:
     return ca.substitute(Mdot_w, w, v)
 
 
+_BUILT: dict[str, ca.Function] = {}
+"""The terms functions built in this process, by :func:`model_key` (a campaign's warmed worker
+server builds them once; every run forked from it finds them here)."""
+
+
+def model_key(robot: Robot, backend: str) -> str:
+    """What a terms function depends on: the Pinocchio model as built (joints, inertias, frames, the
+    object frame of this object side, gravity), the model file adam reads, the description's frame
+    and joint names, and the backend."""
+    h = hashlib.sha256(robot.model.saveToString().encode())
+    h.update(Path(robot.mjcf_path).read_bytes())
+    h.update(repr((robot.joint_names, robot.foot_frames, robot.tray_frame, backend)).encode())
+    return h.hexdigest()
+
+
 def build_terms_function(robot: Robot, backend: str | None = None) -> tuple[ca.Function, str]:
-    """``robot_terms(q, v) -> terms``: the blocks of TERM_BLOCKS, each column-major, concatenated in order."""
+    """``robot_terms(q, v) -> terms``: the blocks of TERM_BLOCKS, each column-major, concatenated in
+    order; built once per :func:`model_key` in a process (CasADi functions are immutable)."""
     backend = backend or available_backend()
     if backend not in BACKENDS:
         raise ValueError(f"symbolic backend {backend!r} is not one of {BACKENDS}")
+    key = model_key(robot, backend)
+    if key not in _BUILT:
+        _BUILT[key] = _terms_function(robot, backend)
+    return _BUILT[key], backend
+
+
+def _terms_function(robot: Robot, backend: str) -> ca.Function:
     q, v = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv)
     blocks = (_pinocchio_casadi_blocks if backend == "pinocchio.casadi" else _adam_blocks)(robot, q, v)
     R_base = base_rotation(q)
     blocks.update(R_base=R_base, omega_base=ca.mtimes(R_base, v[3:6]), v=v, q_j=q[7:], v_j=v[6:],
                   Mdot_v=mass_matrix_rate(ca.SX(blocks["M"]), q, v))
     terms = ca.vertcat(*[ca.vec(ca.SX(blocks[name])) for name in TERM_BLOCKS])
-    return ca.Function("robot_terms", [q, v], [ca.densify(ca.cse(terms))], ["q", "v"], ["terms"]), backend
+    return ca.Function("robot_terms", [q, v], [ca.densify(ca.cse(terms))], ["q", "v"], ["terms"])
 
 
 class SymbolicRobotTerms(TermVector):
@@ -226,9 +251,15 @@ class SymbolicRobotTerms(TermVector):
         self.function, name = build_terms_function(robot)
         self.backend = describe_backend(name)
         log.info("symbolic robot terms from %s", self.backend)
-        self.compiled = BufferedFunction(self.function, codegen, outputs=[self.vector])
-        self.compile_time_s = self.compiled.compile_time_s
+        self.compiled = BufferedFunction(self.function, codegen, outputs=[self.vector], background=True)
         self._q, self._v = self.compiled.inputs
+
+    @property
+    def compile_time_s(self) -> float:
+        """Seconds the compiled function took to build (it compiles in the background: the first
+        :meth:`update` waits for it)."""
+        self.compiled.wait()
+        return self.compiled.compile_time_s
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Evaluate all terms at (q, v) into :attr:`vector`."""

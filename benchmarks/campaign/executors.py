@@ -1,6 +1,7 @@
 """Campaign executors: local processes (default) and Ray; both run :func:`execute_run` per run.
 
-Local: one fresh ``spawn`` process per run, at most ``jobs`` at a time. The process writes its own
+Local: one process per run, at most ``jobs`` at a time, forked from a warmed server
+(:func:`worker_context`; ``spawn`` where there is no fork). The process writes its own
 result file atomically, so a crash (segfault, OOM kill) or a timeout of one run is detected by the
 missing file and recorded as that run's row, and the others go on. A worker ends with its parent
 (Linux: the kernel's parent-death signal; elsewhere a watchdog thread), so a killed campaign leaves
@@ -13,9 +14,9 @@ same campaign gives the same physics columns under either.
 
 from __future__ import annotations
 
+import json
 import multiprocessing as mp
 import os
-import resource
 import time
 import traceback
 from collections import deque
@@ -30,6 +31,15 @@ EXECUTORS = ("local", "ray")
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
+def peak_rss_mb() -> float:
+    """This process's peak resident memory (MB; nan where the OS does not report it)."""
+    try:
+        import resource
+    except ImportError:  # Windows
+        return float("nan")
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
 def execute_run(spec: RunSpec) -> dict:
     """Run one campaign run in this process and return ``{"row": ..., "latency_hist": ...}``."""
     from ..config import config_from_dict
@@ -39,12 +49,12 @@ def execute_run(spec: RunSpec) -> dict:
         cfg = config_from_dict(spec.config)
         hooks = [QPExporter(spec.export_qps, os.path.join(spec.export_dir, spec.run_id))] if spec.export_qps else []
         summary = run_episode(cfg, hooks=hooks)
-        summary["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        summary["peak_rss_mb"] = peak_rss_mb()
         return {"row": summary_row(spec, summary), "latency_hist": summary.get("latency_hist", {}),
                 "perturbations": summary.get("perturbations", {})}
     except Exception as exc:  # a run's failure is its row, never the campaign's
         row = failure_row(spec, "error", f"{type(exc).__name__}: {exc}")
-        row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        row["peak_rss_mb"] = peak_rss_mb()
         return {"row": row, "traceback": traceback.format_exc()}
 
 
@@ -77,9 +87,23 @@ def _child(spec: RunSpec, path: str) -> None:
     write_json_atomic(Path(path), execute_run(spec))
 
 
+def worker_context(specs: list[RunSpec]):
+    """Where the local executor's run processes come from: a fork server that has imported the
+    packages and built the robot terms of these runs once (:mod:`.warm`; POSIX), else ``spawn``.
+    The server starts with the first run, so it sees this process's environment at that moment."""
+    if "forkserver" not in mp.get_all_start_methods():
+        return mp.get_context("spawn")
+    from .warm import WARM_ENV, warm_configs
+
+    os.environ[WARM_ENV] = json.dumps(warm_configs([s.config for s in specs]))
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload([f"{__package__}.warm"])
+    return ctx
+
+
 def run_local(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Callable[[RunSpec, dict], None]) -> None:
     os.environ.update({k: os.environ.get(k, v) for k, v in THREAD_ENV.items()})
-    ctx = mp.get_context("spawn")
+    ctx = worker_context(specs)
     pending = deque(specs)
     running: dict = {}
     try:

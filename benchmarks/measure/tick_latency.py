@@ -2,7 +2,7 @@
 
     waiter latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand,walk]
                    [--terms numeric,symbolic] [--codegen jit,vm] [--tick fused,staged]
-                   [--repeat N] [--fresh-cache] [--markdown FILE]
+                   [--repeat N] [--fresh-cache] [--replay SECONDS] [--markdown FILE]
 
 For every solver, robot-terms backend (``controller.terms``), evaluation mode (``controller.codegen``)
 and tick (``controller.tick``: the fused compiled call, or staged) it runs the closed loop for the
@@ -16,7 +16,9 @@ Python API after the tick (outside its timing) for that number. tick / raw is th
 factor. "compile" is the time to build the compiled functions at start (with ``--fresh-cache`` an
 empty compile cache, i.e. a first start). With ``--repeat N`` every row runs N times, the rows
 interleaved (this machine's speed drifts over minutes; interleaving spreads the drift over all
-rows), the ticks pooled; "tick median per repeat" shows the spread between repeats.
+rows), the ticks pooled; "tick median per repeat" shows the spread between repeats. ``--replay S``
+adds the robot terms + ``controller.step`` alone on S seconds of recorded course states
+(:func:`replay`).
 """
 
 from __future__ import annotations
@@ -70,6 +72,53 @@ def measure(solver: str, scene: str, seconds: float, codegen: str = "jit", terms
     return res
 
 
+class StateRecorder:
+    """A hook: copies of every tick's measured state, references and contact mode (for :func:`replay`)."""
+
+    def __init__(self) -> None:
+        self.ticks: list[tuple] = []
+
+    def __call__(self, info: TickInfo) -> None:
+        est = info.estimate
+        self.ticks.append((est.q.copy(), est.v.copy(), est.foot_contact.copy(), info.refs.vector.copy(),
+                           info.contact.stance.copy(), info.contact.vector.copy()))
+
+
+def replay(seconds: float, passes: int = 3, seed: int = 0, overrides: tuple[str, ...] = ()) -> dict:
+    """The robot terms and ``controller.step`` alone, timed on the recorded states of ``seconds`` of
+    the default course (after its first second), ``passes`` times in a shuffled order: the figure
+    that compares with another controller's tick on the same states (no simulator, planner or log)."""
+    import time
+
+    from wbc.references import ContactState, References
+
+    cfg = load_config(None, [f"scenario.duration={seconds + 1.0}", *overrides])
+    rec = StateRecorder()
+    s = run_episode(cfg, hooks=[rec])
+    from ..episode import Episode
+
+    ep = Episode(cfg)
+    est, ctl = ep.estimate, ep.controller
+    refs, contact = References(), ContactState()
+    ticks = rec.ticks[int(round(1.0 / ep.dt)):]
+    order = np.concatenate([np.random.default_rng(seed + i).permutation(len(ticks)) for i in range(passes)])
+    terms_us, step_us, failed = np.empty(order.size), np.empty(order.size), 0
+    clock = time.perf_counter
+    for i, k in enumerate(order):
+        q, v, feet, r, stance, c = ticks[k]
+        est.q[:], est.v[:], est.foot_contact[:] = q, v, feet
+        refs.vector[:], contact.stance[:], contact.vector[:] = r, stance, c
+        t0 = clock()
+        est.terms.update(est.q, est.v)
+        t1 = clock()
+        out = ctl.step(est, refs, contact)
+        t2 = clock()
+        terms_us[i], step_us[i] = (t1 - t0) * 1e6, (t2 - t1) * 1e6
+        failed += not out.success
+    return {"states": len(ticks), "passes": passes, "terms": terms_us, "step": step_us, "sum": terms_us + step_us,
+            "failed": failed, "status": s["status"]}
+
+
 def _fmt(x: np.ndarray) -> str:
     if x.size == 0:
         return "-"
@@ -90,6 +139,9 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
     ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                     help="another config key for every row (repeatable), e.g. planner.com=mpc")
+    ap.add_argument("--replay", type=float, default=0.0, metavar="SECONDS",
+                    help="also time the robot terms + controller.step alone on this many seconds of recorded"
+                         " course states (3 shuffled passes; the --set keys apply)")
     ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
     args = ap.parse_args(argv)
     solvers = list(usable_solvers()) if args.solvers == "all" else [s for s in args.solvers.split(",") if s]
@@ -123,6 +175,12 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
         if bad:
             row += f" ({', '.join(sorted(bad))})"
         lines.append(row)
+    if args.replay > 0:
+        rp = replay(args.replay, overrides=tuple(args.set))
+        lines += ["", f"Replay: {rp['states']} recorded course states x {rp['passes']} shuffled passes"
+                      f" ({rp['failed']} failed solves); us, median / p99 / max", "",
+                  "| robot terms | controller.step | terms + step |", "|---|---|---|",
+                  f"| {_fmt(rp['terms'])} | {_fmt(rp['step'])} | {_fmt(rp['sum'])} |"]
     print("\n".join(lines))
     if args.markdown:
         with open(args.markdown, "w") as fh:

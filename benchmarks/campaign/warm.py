@@ -1,0 +1,49 @@
+"""What a campaign's worker server loads once, before it forks a process per run.
+
+The local executor starts its runs from a fork server (POSIX) that imports this module: the heavy
+packages (MuJoCo, Pinocchio, CasADi, SciPy) and the project's modules are imported once, and an
+episode of every distinct robot, object size and planner of the campaign (the configs in
+``$LEGGED_WAITER_WARM``, JSON, set by the executor) is set up once, which caches its robot terms
+and its object path. Every run is still a process of its own, forked from this warmed state: a
+crash or hang of one run costs only that run. A forked run computes what a freshly started process
+computes (the caches hold immutable CasADi functions and arrays, keyed by what they depend on).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+from ..config import config_from_dict
+from ..episode import QPExporter, run_episode  # noqa: F401  (imported here, once, for every run)
+
+WARM_ENV = "LEGGED_WAITER_WARM"
+
+
+def warm_configs(configs: list[dict]) -> list[dict]:
+    """One run config per distinct (robot, object side, scenario, planner, terms backend): what the
+    robot terms and the planned object path depend on."""
+    seen, out = set(), []
+    for values in configs:
+        key = json.dumps([values.get("robot"), values.get("object", {}).get("side"), values.get("scenario"),
+                          values.get("planner"), {k: values.get("controller", {}).get(k) for k in ("terms", "codegen")}],
+                         sort_keys=True, default=str)
+        if key not in seen:
+            seen.add(key)
+            out.append(values)
+    return out
+
+
+def warm(configs: list[dict]) -> None:
+    """Set up an episode of each config (its robot terms and object path are then cached); errors
+    are left for the run itself to report."""
+    from ..episode import Episode
+
+    for values in configs:
+        try:
+            Episode(config_from_dict(values))
+        except Exception:  # noqa: BLE001 - a config that cannot be built fails in its run, with its message
+            continue
+
+
+warm(json.loads(os.environ.get(WARM_ENV, "[]")))
