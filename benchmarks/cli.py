@@ -16,8 +16,18 @@ import os
 import sys
 from pathlib import Path
 
-if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.environ.get("MUJOCO_GL")):
-    os.environ["MUJOCO_GL"] = "egl"  # MuJoCo reads it when first imported: before anything below imports it
+def offscreen_gl() -> str | None:
+    """The OpenGL back end MuJoCo should render with offscreen, chosen by platform: EGL on a Linux
+    machine without a display (a server, CI), nothing forced elsewhere (macOS renders with its own
+    CGL, and forcing EGL there makes MuJoCo refuse to start; Windows uses WGL) or when the user set
+    ``MUJOCO_GL``."""
+    if os.environ.get("MUJOCO_GL") or not sys.platform.startswith("linux"):
+        return None
+    return None if (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) else "egl"
+
+
+if offscreen_gl():
+    os.environ["MUJOCO_GL"] = offscreen_gl()  # MuJoCo reads it when first imported: before anything below imports it
 
 from robots.errors import WaiterError  # noqa: E402
 
@@ -141,7 +151,7 @@ DRY_RUN_SAMPLE = 5
 def cmd_campaign(args) -> int:
     from .campaign import load_campaign, run_campaign
     from .campaign.executors import default_jobs
-    from .campaign.grid import estimate_wall_s
+    from .campaign.grid import estimate_wall_s, select_runs
 
     camp = load_campaign(args.config, args.set or [], large_ok=args.yes or args.dry_run)
     out = args.out or str(Path("runs") / camp.name)
@@ -150,7 +160,7 @@ def cmd_campaign(args) -> int:
         output_dir(out, "--out")
     elif Path(out).exists() and not Path(out).is_dir():
         raise WaiterError(f"--out {out!r} is a file; expected a directory")
-    specs = camp.runs()
+    specs = select_runs(camp.runs(), args.where or [])
     refuse_custom_from_files({spec.config["controller"]["custom"] for spec in specs}, args)
     jobs = args.jobs or default_jobs()
     est = estimate_wall_s(specs, jobs)
@@ -166,7 +176,8 @@ def cmd_campaign(args) -> int:
         return EXIT_OK
     store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
                          export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()),
-                         overwrite=args.overwrite, retry_failed=args.retry_failed)
+                         overwrite=args.overwrite, retry_failed=args.retry_failed, relabel=args.relabel,
+                         where=tuple(args.where or ()))
     rows = store.rows(camp.runs())
     ok = sum(str(r.get("success")).lower() == "true" for r in rows)
     print(f"campaign {camp.name}: {len(rows)} runs in {store.dir / 'runs.csv'}, {ok} successful, {len(rows) - ok} failed")
@@ -214,6 +225,13 @@ def cmd_plot(args) -> int:
         print(p)
     for n in notes:
         print(f"waiter: {n}", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_report(args) -> int:
+    from .campaign.report import write_report
+
+    print(write_report(args.dir, output_file(args.out, "--out")))
     return EXIT_OK
 
 
@@ -333,6 +351,8 @@ EXAMPLES = {
     "analyze": ["waiter analyze results/paper"],
     "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
     "plot": ["waiter plot results/paper"],
+    "report": ["waiter report results/paper                  # results/paper/report.html",
+               "waiter report runs/quick --out quick.html"],
     "export-c": ["waiter export-c --out build/wbc_c"],
     "robot": ["waiter robot list", "waiter robot check b1_z1", "waiter robot check my_robot.toml",
               "waiter robot import robots/models/b1_z1.toml --out build/models   # URDF -> MJCF from its [import] table",
@@ -347,9 +367,9 @@ def _epilog(name: str) -> str:
 def build_parser() -> argparse.ArgumentParser:
     from importlib import metadata
 
-    from .campaign.grid import CONFIG_DIR
+    from . import shipped_campaigns
 
-    shipped = ", ".join(sorted(f.stem for f in CONFIG_DIR.glob("*.toml") if f.stem != "perturbations"))
+    shipped = ", ".join(shipped_campaigns())
     ap = argparse.ArgumentParser(prog="waiter", description="Whole-body QP control of a legged waiter: run, benchmark, compare.",
                                  epilog="exit status: 0 success, 1 a run (or a campaign's run) failed, 2 bad input, 3 an output could not be written, "
                                         "128 + N stopped by signal N (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP)",
@@ -392,12 +412,22 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--export-qps", type=int, default=0, metavar="N", help="save N QPs per run (qpsolvers .npz) under DIR/qps/")
     c.add_argument("--reuse", action="append", metavar="DIR", help="copy finished runs with identical configs from another campaign directory (repeatable)")
     c.add_argument("--retry-failed", action="store_true", help="redo the runs that did not finish (status error, crashed or timeout_wall)")
+    c.add_argument("--relabel", action="store_true",
+                   help="bring a stored table to the current status rule (a run's status is its physical outcome): "
+                        "rows that cannot change are marked, qp_failure rows are run again; nothing else runs")
+    c.add_argument("--where", action="append", metavar="KEY=VALUE",
+                   help="run only the runs with this swept value (repeatable; e.g. scenario.seed=0); the rest stay for a later call")
     c.add_argument("--overwrite", action="store_true", help="let this campaign take over a directory that holds another one")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.add_argument("--dry-run", action="store_true", help="print the plan (runs, a sample, a time estimate) and write nothing")
     c.add_argument("--yes", action="store_true", help="run a campaign of more than 2,000 runs")
     c.add_argument("--allow-custom", action="store_true", help="let the campaign's controller.custom import and run its module")
     c.set_defaults(func=cmd_campaign)
+    rp = add("report", "one self-contained HTML page of a campaign (outcomes, statistics, every figure, the runs, "
+                       "the campaign and the versions) to open in a browser")
+    rp.add_argument("dir", help="campaign directory (holds runs.csv)")
+    rp.add_argument("--out", metavar="FILE", help="where to write the page (default: DIR/report.html)")
+    rp.set_defaults(func=cmd_report)
     a = add("analyze", "ANOVA, normality and pairwise tests of a campaign (Markdown + CSV in DIR/analysis/)")
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
     a.set_defaults(func=cmd_analyze)

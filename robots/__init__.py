@@ -6,18 +6,28 @@ Robotics, CC-BY 4.0) with its 6-DoF arm and tray (``dogbot_arm``), and two robot
 example-robot-data (BSD-3-Clause) with :mod:`robots.urdf_import`: ``b1_z1`` and ``anymal_kinova``.
 """
 
-from .course import Block, Course, Wall, paper_course
-from .errors import ParameterError, UnknownNameError, WaiterError
-from .object import VERTEX_SIGNS, ObjectSpec, bottom_vertices
-from .description import DescriptionError, RobotDescription, find_description, load_description, shipped_robots
-from .robot import OBJECT_FRAME, Robot, RobotLimits
-from .scenes import SCENES, Scene, build_scene
-from .start import start_configuration
-from .state import StateMap, quat_wxyz_to_matrix, wxyz_to_xyzw, xyzw_to_wxyz
+from importlib import import_module
 
-__all__ = [
-    "OBJECT_FRAME", "SCENES", "VERTEX_SIGNS", "DescriptionError", "RobotDescription", "find_description",
-    "load_description", "shipped_robots", "Block", "Course", "ObjectSpec", "ParameterError", "Robot", "RobotLimits", "Scene", "StateMap",
-    "UnknownNameError", "WaiterError", "Wall", "bottom_vertices", "build_scene", "paper_course", "quat_wxyz_to_matrix",
-    "start_configuration", "wxyz_to_xyzw", "xyzw_to_wxyz",
-]
+from .errors import ParameterError, UnknownNameError, WaiterError
+
+_EXPORTS = {
+    "course": ("Block", "Course", "Wall", "paper_course"),
+    "object": ("VERTEX_SIGNS", "ObjectSpec", "bottom_vertices"),
+    "description": ("DescriptionError", "RobotDescription", "find_description", "load_description", "shipped_robots"),
+    "robot": ("OBJECT_FRAME", "Robot", "RobotLimits"),
+    "scenes": ("SCENES", "Scene", "build_scene"),
+    "start": ("start_configuration",),
+    "state": ("StateMap", "quat_wxyz_to_matrix", "wxyz_to_xyzw", "xyzw_to_wxyz"),
+}
+_WHERE = {name: module for module, names in _EXPORTS.items() for name in names}
+__all__ = sorted(["ParameterError", "UnknownNameError", "WaiterError", *_WHERE])
+
+
+def __getattr__(name: str):
+    """The package's names, each imported from its module on first use (PEP 562): importing
+    ``robots.errors`` (the CLI's error types) does not load MuJoCo and Pinocchio."""
+    if name in _WHERE:
+        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

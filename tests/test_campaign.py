@@ -104,7 +104,7 @@ def test_failing_run_is_a_row_and_the_campaign_goes_on(tmp_path):
     assert res.returncode == 1 and "1 failed" in res.stdout  # a documented non-zero status
     assert len(df) == 2
     # 20 kg on a 0.7 m arm needs ~140 N m at the shoulder (limit 60): the run fails and says how and when
-    assert not df.loc[20.0, "success"] and df.loc[20.0, "status"] in ("fall", "drop", "qp_failure", "slip")
+    assert not df.loc[20.0, "success"] and df.loc[20.0, "status"] in ("fall", "drop", "controller_stopped", "slip")
     assert df.loc[20.0, "failure_time_s"] < 1.0
     assert df.loc[0.3, "status"] == "success"
 

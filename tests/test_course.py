@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from benchmarks.campaign.grid import CONFIG_DIR
+from benchmarks import CONFIG_DIR
 from benchmarks.config import load_config
 from benchmarks.episode import run_episode
 from planners.terrain import HeightMap

@@ -97,7 +97,7 @@ def _stop_and_status_agree(ep, s, event: str) -> None:
     from benchmarks.episode.metrics import object_in_tray
 
     ev = failure_events(object_in_tray(log), log["base_pos"][:, 2], tilt_angle(log["base_quat_wxyz"]),
-                        log["wall_contact"], log["qp_status"] != 0, ep.scene.obj.side, "stand")
+                        log["wall_contact"], ep.scene.obj.side, "stand")
     first = int(np.argmax(ev[event]))
     assert ev[event].any() and len(log["t"]) - 1 - first < STOP_CHECK_TICKS  # stopped within one check of it
     assert s["dropped" if event == "drop" else "fell"]

@@ -186,12 +186,12 @@ def test_bad_config_files_are_one_line_errors(tmp_path):
 def test_the_stop_rule_ends_a_controller_that_keeps_failing_by_ticks_or_by_wall_time():
     rule = StopRule(0.08, "course")
     assert not any(rule.failed_tick(True, 0.0) for _ in range(FAILING_TICKS_STOP - 1))
-    assert rule.failed_tick(True, 0.0).startswith("qp_failure")
+    assert rule.failed_tick(True, 0.0).startswith("controller_stopped")
     slow = StopRule(0.08, "course")
     assert not slow.failed_tick(True, 0.0)
     assert not slow.failed_tick(False, 1.0)  # a success resets the streak
     assert not slow.failed_tick(True, 2.0)
-    assert slow.failed_tick(True, 2.0 + FAILING_WALL_S).startswith("qp_failure")  # 2 failed ticks, but slow ones
+    assert slow.failed_tick(True, 2.0 + FAILING_WALL_S).startswith("controller_stopped")  # 2 failed ticks, but slow ones
 
 
 @pytest.mark.slow
@@ -203,6 +203,7 @@ def test_a_qp_that_can_never_be_solved_ends_the_episode_soon():
     cfg = load_config(None, ["scenario.name=stand", "scenario.duration=20", "controller.codegen=vm", "planner.min_normal_force=500.0"])
     t0 = time.monotonic()
     s = run_episode(cfg)
-    assert s["status"] == "qp_failure" and s["stop_reason"].startswith("qp_failure")
+    assert s["status"] == "controller_stopped" and s["stop_reason"].startswith("controller_stopped")
+    assert s["qp_failures"] >= FAILING_TICKS_STOP
     assert s["sim_time_s"] <= (FAILING_TICKS_STOP + 1) * 1e-3
     assert time.monotonic() - t0 < 120

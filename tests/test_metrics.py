@@ -42,6 +42,25 @@ def test_forces_outside_the_cone_have_no_margin():
     assert inverse_robustness(f, 0.7, 4.0)[0] == 0.0
 
 
+def test_a_run_with_a_failed_tick_that_carries_the_object_is_a_success():
+    log = synthetic_log()
+    log["qp_status"] = log["qp_status"].copy()
+    log["qp_status"][300] = 1  # one tick of held torques
+    m = compute_metrics(log)
+    assert m["status"] == "success" and m["success"] and m["qp_failures"] == 1
+
+
+def test_a_controller_the_stop_rule_ended_is_controller_stopped_not_a_timeout():
+    log = synthetic_log()
+    log["object_pos"] = log["object_pos"] + [0.0, 0.2, 0.0]  # short of the goal, as a stopped run is
+    log["tray_pos"] = log["tray_pos"] + [0.0, 0.2, 0.0]
+    log["qp_status"] = np.ones_like(log["qp_status"])
+    log["stop_reason"] = "controller_stopped: 100 failed QP ticks in a row"
+    m = compute_metrics(log)
+    assert m["status"] == "controller_stopped" and m["qp_failures"] == log["qp_status"].size
+    assert m["failure_time_s"] == pytest.approx(log["t"][-1])
+
+
 def test_status_names_the_first_failure():
     log = synthetic_log()
     log["object_pos"] = log["object_pos"].copy()
@@ -51,8 +70,9 @@ def test_status_names_the_first_failure():
     m = compute_metrics(log)
     assert m["status"] == "slip" and m["failure_time_s"] == pytest.approx(0.6)
     assert m["slip_max_m"] == pytest.approx(0.01)
-    log["qp_status"][100] = 1
-    assert compute_metrics(log)["status"] == "qp_failure"
+    log["qp_status"][100] = 1  # an earlier failed tick is counted, not an outcome
+    m = compute_metrics(log)
+    assert m["status"] == "slip" and m["qp_failures"] == 2 and m["status_rule"] == "outcome"
     far = synthetic_log()
     far["object_pos"] = far["object_pos"] + [0.0, 0.2, 0.0]
     far["tray_pos"] = far["tray_pos"] + [0.0, 0.2, 0.0]

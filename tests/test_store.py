@@ -120,3 +120,40 @@ def test_the_planners_landing_footholds_and_mpc_figures_are_columns(tiny):
     for key in ("touchdown_error_median_m", "touchdown_error_max_m", "footholds_moved", "footholds_unsafe", "mpc_calls"):
         assert row[f"planner.{key}"] == planner[key]
     assert "planner.stance_s" not in row
+
+
+def test_relabel_marks_the_rows_that_cannot_change_and_reruns_the_qp_failure_rows(tmp_path, tiny):
+    """A table of the earlier status rule: its qp_failure row is run again (a stand of 0.2 s: it
+    ends as what happened), the others get the rule written in, and the analysis takes the result;
+    before the relabel the analysis refuses the table and says how to fix it."""
+    from benchmarks.campaign.analysis import load_runs
+
+    out = tmp_path / "out"
+    store = CampaignStore(out, tiny)
+    specs = tiny.runs()
+    _fake_results(store, specs[:2])
+    _fake_results(store, specs[2:], status="qp_failure")
+    for spec in specs:  # rows as the earlier code stored them: no status_rule
+        result = store.result(spec)
+        result["row"].pop("status_rule", None)
+        store.result_path(spec).write_text(json.dumps(result))
+    store.write_table(specs)
+    with pytest.raises(WaiterError, match="--relabel"):
+        load_runs(out)
+    run_campaign(tiny, str(out), jobs=1, progress=False, relabel=True)
+    df, _ = load_runs(out)
+    assert set(df["status_rule"]) == {"outcome"}
+    assert list(df["R"][:2]) == [0.37, 0.371]  # the marked rows are the stored ones, not re-run
+    assert df["status"][2] in ("success", "timeout", "slip", "fall", "drop") and df["R"][2] != 0.372  # re-run
+
+
+def test_where_runs_a_slice_and_leaves_the_rest_for_later(tmp_path, tiny):
+    from benchmarks.campaign.grid import select_runs
+
+    out = tmp_path / "out"
+    run_campaign(tiny, str(out), jobs=1, progress=False, where=("object.mass=0.3",))
+    df = pd.read_csv(out / "runs.csv")
+    assert list(df["object.mass"]) == [0.3]
+    with pytest.raises(WaiterError, match="allowed"):
+        select_runs(tiny.runs(), ["object.side=0.1"])
+    assert [s.swept["object.mass"] for s in select_runs(tiny.runs(), ["object.mass=0.4"])] == [0.4]

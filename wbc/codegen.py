@@ -35,10 +35,12 @@ import numpy as np
 from robots.errors import UnknownNameError
 
 MODES = ("auto", "jit", "vm")
-CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O1 -fPIC -shared -fno-math-errno").split())
-"""Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them). ``-O1``: these
-functions are long straight-line code, which -O2 compiles 1.6x slower (a first start) and runs no
-faster; neither contracts floating-point operations, so both give the same bits."""
+CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-math-errno").split())
+"""Compiler flags of the compiled functions ($LEGGED_WAITER_CFLAGS overrides them). -O1 compiles these
+long straight-line functions 1.6x faster but the tick's call runs about 10 % slower; neither
+contracts floating-point operations, so both give the same bits. The first start's compile time
+is shortened instead by compiling the robot terms beside the controller's tick
+(``BufferedFunction(background=True)``)."""
 
 
 class CompileError(RuntimeError):

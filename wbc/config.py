@@ -12,7 +12,7 @@ from .cones import validate_cone
 from .robot_terms import TERMS
 from .tasks.object_task import OBJECT_TASKS
 
-FAILURE_POLICIES = ("hold", "fallback")
+FAILURE_POLICIES = ("hold", "fallback", "apply")
 TICKS = ("auto", "fused", "staged")
 MAX_CONE_EDGES = 64
 """More edges than this buy nothing over the exact cone and make the QP unreasonably large."""
@@ -60,7 +60,10 @@ class ControllerConfig:
     ``auto``: fused for ``solver = "daqp"`` with compiled functions, staged otherwise."""
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve the same QP
-    with each of ``fallback_solvers`` in turn, then hold."""
+    with each of ``fallback_solvers`` in turn, then hold; ``apply``: apply the point the failed solve
+    returned when the solver returns one (an augmented-Lagrangian compromise on an infeasible QP, as
+    the paper's controller did with ALGLIB's AUL), else hold. A failed solve counts as a QP failure
+    under every policy."""
     fallback_solvers: list = field(default_factory=lambda: ["clarabel"])
     """Solver names tried in order when the main solve fails. Clarabel (interior point) proves
     infeasibility in a few milliseconds; ProxQP is not a default because on an

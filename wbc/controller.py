@@ -254,7 +254,12 @@ class WholeBodyController:
                 self._apply_solution()
             else:  # a fallback that succeeds has applied its own solution
                 ok, status = self._fallback(sol)
-                if not ok:
+                if not ok and self.config.on_failure == "apply" and sol.relaxed_x is not None:
+                    self._x[:] = sol.relaxed_x  # the solver's compromise, applied; the tick stays a failure
+                    self._have_x = True
+                    self._apply_solution()
+                    status = f"{status} (applied)"
+                elif not ok:
                     self._advance_observer()
         if not ok:
             self.failures += 1
@@ -308,7 +313,9 @@ class WholeBodyController:
         """What the run summary records about the controller."""
         return {
             "name": self.name, "solver": self.config.solver, "solver_settings": self.config.solver_settings,
-            "solver_targets": profile(self.config.solver_settings).describe(), "tick": "fused" if self.fused else "staged",
+            "solver_targets": profile(self.config.solver_settings).describe(),
+            "solver_options": self.solver.describe() if hasattr(self.solver, "describe") else {},
+            "tick": "fused" if self.fused else "staged",
             "codegen": self.compiled.mode, "compile_s": self.compiled.compile_time_s, "variables": self.layout.size,
             "rows": int(self.qp.b_eq.size + self.qp.l_in.size), "fallback_solves": self.fallbacks, "qp_failures": self.failures,
             "gain_scale": {"mass": self.gain_scale.mass, "inertia": self.gain_scale.inertia},

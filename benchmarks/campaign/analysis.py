@@ -64,6 +64,7 @@ def load_runs(directory: str | Path) -> tuple[pd.DataFrame, dict]:
             info = json.loads(meta.read_text())
         except ValueError:
             raise WaiterError(f"{meta} is damaged (not valid JSON): run `waiter campaign ... --out {d}` again to rewrite it") from None
+    _one_status_rule(df, d)
     if "success" in df:
         df["success"] = df["success"].astype(str).str.lower().eq("true")
     for col in numeric_columns(df):
@@ -77,11 +78,34 @@ def load_runs(directory: str | Path) -> tuple[pd.DataFrame, dict]:
     return df, info
 
 
+def status_rules(df: pd.DataFrame) -> set[str]:
+    """The status rules of a table's rows (rows without the column: ``first_event``)."""
+    if "status_rule" not in df:
+        return {"first_event"}
+    return {"first_event" if pd.isna(v) or v == "" else str(v) for v in df["status_rule"]}
+
+
+def _one_status_rule(df: pd.DataFrame, d: Path) -> None:
+    """Refuse a table whose rows' statuses mean different things (:data:`~benchmarks.episode.stop.STATUS_RULE`)."""
+    from robots.errors import WaiterError
+
+    from ..episode.stop import STATUS_RULE
+
+    rules = status_rules(df)
+    old = int((df["status"] == "qp_failure").sum()) if "status" in df else 0
+    if len(rules) > 1 or old:
+        why = (f"its rows' statuses follow different rules ({', '.join(sorted(rules))})" if len(rules) > 1 else
+               f"{old} of its rows have the status qp_failure of the earlier rule (first_event), which did not say what "
+               "happened to the object")
+        raise WaiterError(f"{d / 'runs.csv'}: {why}; a status is now the run's physical outcome ({STATUS_RULE!r}): "
+                          f"bring the table to it with `waiter campaign CONFIG --out {d} --relabel`")
+
+
 def numeric_columns(df: pd.DataFrame) -> list[str]:
     """The metric columns of a campaign table that hold numbers (every metric but status and error)."""
     from .store import METRIC_COLUMNS
 
-    names = [c for c in METRIC_COLUMNS if c not in ("status", "success", "error")] + list(METRICS)
+    names = [c for c in METRIC_COLUMNS if c not in ("status", "success", "error", "status_rule")] + list(METRICS)
     return [c for c in dict.fromkeys(names) if c in df]
 
 

@@ -35,9 +35,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
+from robots.errors import ParameterError, UnknownNameError
+
+from .. import CONFIG_DIR, shipped_campaigns
 from ..config import Config, ConfigError, apply, config_from_dict, read_config_file
 
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 CAMPAIGN_KEYS = {"name", "repetitions", "seed0", "base", "timeout_s", "description"}
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 """A campaign name is a directory name under the output root: letters, digits, '_', '.', '-'."""
@@ -142,10 +144,9 @@ def resolve_campaign_path(name_or_path: str) -> Path:
     p = Path(name_or_path)
     if p.is_file():
         return p
-    shipped = CONFIG_DIR / f"{name_or_path}.toml"
-    if shipped.is_file():
-        return shipped
-    names = sorted(f.stem for f in CONFIG_DIR.glob("*.toml"))
+    names = shipped_campaigns()
+    if name_or_path in names:
+        return CONFIG_DIR / f"{name_or_path}.toml"
     raise ConfigError(f"campaign {name_or_path!r} is neither a file nor a shipped campaign; shipped: {', '.join(names)}")
 
 
@@ -224,6 +225,30 @@ def load_campaign(name_or_path: str, overrides: Iterable[str] = (), *, large_ok:
     camp = Campaign(name, path, axes, variants, reps, seed0, base, float(timeout), str(head.get("description", "")), list(overrides))
     camp.runs()  # resolves and validates every run's config now, before anything starts
     return camp
+
+
+def select_runs(specs: list[RunSpec], where: list[str]) -> list[RunSpec]:
+    """The runs whose swept values match every ``KEY=VALUE`` of ``where`` (the value a TOML literal,
+    as with ``--set``; KEY one of the campaign's swept keys, ``scenario.seed`` or ``variant``)."""
+    from ..config import parse_override
+
+    if not where:
+        return specs
+    keys = sorted({k for s in specs for k in s.swept} | {"variant"})
+    wanted = {}
+    for text in where:
+        if text.split("=", 1)[0].strip() == "variant":
+            wanted["variant"] = text.split("=", 1)[1].strip()
+            continue
+        try:
+            (sec, kv), = parse_override(text).items()
+        except ConfigError:
+            raise ParameterError("--where", text, f"KEY=VALUE with KEY one of {', '.join(keys)}") from None
+        (key, value), = kv.items()
+        if f"{sec}.{key}" not in keys:
+            raise UnknownNameError("--where key", f"{sec}.{key}", keys)
+        wanted[f"{sec}.{key}"] = value
+    return [s for s in specs if all((s.variant if k == "variant" else s.swept.get(k)) == v for k, v in wanted.items())]
 
 
 def estimate_wall_s(specs: list[RunSpec], jobs: int) -> float:

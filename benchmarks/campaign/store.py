@@ -34,7 +34,7 @@ METRIC_COLUMNS = (
     "status", "success", "error", "slip_max_m", "object_goal_error_m", "R", "R_sim", "T", "S",
     "qp_failures", "fallback_solves", "peak_joint_speed", "base_min_height_m", "base_max_tilt_deg",
     "failure_time_s", "sim_time_s", "wall_time_s", "realtime_factor", "deadline_misses",
-    "setup_s", "planning_s", "peak_rss_mb",
+    "setup_s", "planning_s", "peak_rss_mb", "status_rule",
 )
 TIMING_COLUMNS = ("wall_time_s", "realtime_factor", "deadline_misses", "setup_s", "planning_s", "peak_rss_mb")
 """Columns that measure this machine, not the physics: they differ between executors and runs."""
@@ -227,6 +227,25 @@ class CampaignStore:
             self.save_config(spec)
             n += 1
         return n
+
+    def relabel(self, specs: list[RunSpec]) -> list[RunSpec]:
+        """Bring stored rows made under the ``first_event`` status rule to :data:`STATUS_RULE`: a row
+        whose status is not ``qp_failure`` means the same under both rules (its first event was a
+        physical one, or there was none) and gets the rule written in; a ``qp_failure`` row's
+        outcome is unknown without its run, so its run is returned to be run again."""
+        from ..episode.stop import STATUS_RULE
+
+        rerun = []
+        for spec in specs:
+            result = self.result(spec)
+            if result is None or result["row"].get("status_rule") == STATUS_RULE:
+                continue
+            if result["row"].get("status") == "qp_failure":
+                rerun.append(spec)
+            else:
+                result["row"]["status_rule"] = STATUS_RULE
+                write_json_atomic(self.result_path(spec), result)
+        return rerun
 
     def rows(self, specs: list[RunSpec]) -> list[dict]:
         out = []

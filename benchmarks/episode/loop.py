@@ -260,7 +260,7 @@ class Episode:
                       object_goal=np.asarray(self.scene.course.object_goal if cfg.scenario.name != "stand"
                                              else self.scene.course.object_start, float),
                       config_json=json.dumps(cfg.to_dict()), joint_names=np.array(self.robot.joint_names),
-                      leg_names=np.array(self.robot.leg_names))
+                      leg_names=np.array(self.robot.leg_names), stop_reason=self.stop.reason)
         metrics = compute_metrics(arrays)
         if interrupted:
             metrics.update(status="interrupted", success=False)

@@ -11,14 +11,15 @@ docs/usage.md), so anyone can recompute a summary from a saved ``.npz`` log.
 - T: the time average of ||p_b,ref - p_b||.
 - S: t_f / integral of ||V_dot_b|| dt, V_b the object's 6-D twist.
 - slip_max_m: the largest in-plane displacement of the object's CoM in the tray frame since t = 0.
-- the status: the first failure event (:mod:`benchmarks.episode.stop`), else ``success``.
+- the status: the run's physical outcome, the first failure event (:mod:`benchmarks.episode.stop`),
+  else ``success``; failed QP ticks are counted (``qp_failures``), not a status.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .stop import FAILURES, GOAL_TOLERANCE_M, failure_events, tilt_angle
+from .stop import CONTROLLER_STOPPED, FAILURES, GOAL_TOLERANCE_M, STATUS_RULE, failure_events, tilt_angle
 
 
 def inverse_robustness(forces: np.ndarray, mu: float, lam: float | np.ndarray | None = None) -> np.ndarray:
@@ -81,9 +82,11 @@ def compute_metrics(log: dict) -> dict:
     tilt = tilt_angle(log["base_quat_wxyz"])
     out["base_min_height_m"] = float(base_z.min())
     out["base_max_tilt_deg"] = float(np.rad2deg(tilt.max()))
-    events = failure_events(rel, base_z, tilt, log["wall_contact"], np.asarray(log["qp_status"]) != 0, side, scenario)
+    events = failure_events(rel, base_z, tilt, log["wall_contact"], side, scenario)
     first = {k: int(np.argmax(v)) for k, v in events.items() if np.any(v)}
-    if scenario != "stand" and out["object_goal_error_m"] > GOAL_TOLERANCE_M:
+    if str(log.get("stop_reason", "")).startswith(CONTROLLER_STOPPED):
+        first[CONTROLLER_STOPPED] = n - 1
+    elif scenario != "stand" and out["object_goal_error_m"] > GOAL_TOLERANCE_M:
         first["timeout"] = n - 1
     out["dropped"] = bool(np.any(events["drop"]))
     out["fell"] = bool(np.any(events["fall"]))
@@ -94,4 +97,5 @@ def compute_metrics(log: dict) -> dict:
     else:
         out["status"] = "success"
     out["success"] = out["status"] == "success"
+    out["status_rule"] = STATUS_RULE
     return out

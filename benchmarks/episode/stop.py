@@ -1,7 +1,8 @@
 """The one definition of how an episode fails: thresholds, the events, and the loop's stop rule.
 
 :func:`failure_events` is what both the status of a run (:func:`benchmarks.episode.metrics.compute_metrics`)
-and the episode loop's early stop (:class:`StopRule`) evaluate, on the same arrays:
+and the episode loop's early stop (:class:`StopRule`) evaluate, on the same arrays. A run's status
+is its physical outcome (:data:`STATUS_RULE`): the first of these events, else ``success``:
 
 - ``slip``: the object's CoM moved more than ``SLIP_LIMIT_M`` in the tray plane since t = 0;
 - ``drop``: the object's CoM left the tray: outside its square in x or y, below its top, or more
@@ -9,8 +10,12 @@ and the episode loop's early stop (:class:`StopRule`) evaluate, on the same arra
 - ``fall``: the base below ``FALL_HEIGHT_M`` or tilted more than ``FALL_TILT_DEG`` (standing:
   ``STAND_MIN_HEIGHT_M``, ``STAND_MAX_TILT_DEG``);
 - ``wall_contact``: anything of the robot or the object touches the wall;
-- ``qp_failure``: a tick whose QP was not solved;
-- ``timeout`` (status only): the object ends farther than ``GOAL_TOLERANCE_M`` from its goal.
+- ``controller_stopped`` (at the last tick): the stop rule ended a controller that kept failing;
+- ``timeout`` (at the last tick): the object ends farther than ``GOAL_TOLERANCE_M`` from its goal.
+
+A tick whose QP was not solved (``qp_failed``) is not an outcome: the run's ``qp_failures`` and
+``fallback_solves`` count them in every row, and a run that carries the object to its goal with a
+failed tick on the way is a ``success``.
 
 The loop stops on a drop, a fall or a wall contact (a slip is recorded and the run goes on, so its
 size is measured), and on a controller that keeps failing: ``FAILING_TICKS_STOP`` failed ticks in a
@@ -34,8 +39,14 @@ FAILING_TICKS_STOP = 100
 infeasible QP every tick only burns the fallbacks' time."""
 FAILING_WALL_S = 5.0
 """Wall time (s) of consecutive failed QPs that ends an episode (a slow solver that keeps failing)."""
-FAILURES = ("slip", "drop", "fall", "wall_contact", "timeout", "qp_failure")
+FAILURES = ("slip", "drop", "fall", "wall_contact", "controller_stopped", "timeout")
 """Failure statuses in the order that breaks ties at the same tick."""
+STATUS_RULE = "outcome"
+"""What a row's ``status`` means, recorded in every row (``status_rule``): ``outcome``, the physical
+outcome above. Rows without it were made under ``first_event``, where a failed QP tick was itself a
+status (``qp_failure``) when it came first; ``waiter campaign ... --relabel`` brings such a table
+to this rule, and the analysis does not mix the two."""
+CONTROLLER_STOPPED = "controller_stopped"
 STOP_EVENTS = ("drop", "fall", "wall_contact")
 
 
@@ -46,9 +57,9 @@ def tilt_angle(quat_wxyz: np.ndarray) -> np.ndarray:
 
 
 def failure_events(rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall: np.ndarray,
-                   qp_failed: np.ndarray, side: float, scenario: str) -> dict[str, np.ndarray]:
-    """Per tick, which failure events hold. ``rel`` (T x 3): the object's CoM in the tray contact
-    frame; ``base_z``, ``base_tilt`` (rad); ``wall``, ``qp_failed`` (booleans)."""
+                   side: float, scenario: str) -> dict[str, np.ndarray]:
+    """Per tick, which physical failure events hold. ``rel`` (T x 3): the object's CoM in the tray
+    contact frame; ``base_z``, ``base_tilt`` (rad); ``wall`` (booleans)."""
     rel = np.asarray(rel)
     slip = np.linalg.norm(rel[:, :2] - rel[0, :2], axis=1) > SLIP_LIMIT_M if rel.shape[0] else np.zeros(0, bool)
     dropped = (np.abs(rel[:, 0]) > TRAY_HALF_SIDE) | (np.abs(rel[:, 1]) > TRAY_HALF_SIDE) | (rel[:, 2] < 0.0) | (rel[:, 2] > side)
@@ -56,8 +67,7 @@ def failure_events(rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, w
         fallen = (base_z < STAND_MIN_HEIGHT_M) | (base_tilt > np.deg2rad(STAND_MAX_TILT_DEG))
     else:
         fallen = (base_z < FALL_HEIGHT_M) | (base_tilt > np.deg2rad(FALL_TILT_DEG))
-    return {"slip": slip, "drop": dropped, "fall": fallen, "wall_contact": np.asarray(wall, bool),
-            "qp_failure": np.asarray(qp_failed, bool)}
+    return {"slip": slip, "drop": dropped, "fall": fallen, "wall_contact": np.asarray(wall, bool)}
 
 
 class StopRule:
@@ -78,14 +88,14 @@ class StopRule:
         if self.failing_since is None:
             self.failing_since = wall_time
         if self.failing >= FAILING_TICKS_STOP:
-            self.reason = f"qp_failure: {self.failing} failed ticks in a row"
+            self.reason = f"{CONTROLLER_STOPPED}: {self.failing} failed QP ticks in a row"
         elif wall_time - self.failing_since >= FAILING_WALL_S:
-            self.reason = f"qp_failure: failed ticks in a row for {wall_time - self.failing_since:.1f} s of wall time"
+            self.reason = f"{CONTROLLER_STOPPED}: failed QP ticks in a row for {wall_time - self.failing_since:.1f} s of wall time"
         return self.reason
 
     def terminal(self, rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall: np.ndarray) -> str:
         """The first stop event among the given rows (``rel`` etc. as in :func:`failure_events`), or ""."""
-        ev = failure_events(rel, base_z, base_tilt, wall, np.zeros(len(base_z), bool), self.side, self.scenario)
+        ev = failure_events(rel, base_z, base_tilt, wall, self.side, self.scenario)
         for name in STOP_EVENTS:
             if ev[name].any():
                 self.reason = name

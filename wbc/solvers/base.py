@@ -84,6 +84,9 @@ class Solution:
     primal_residual: float = float("nan")
     solver: str = ""
     duals: np.ndarray | None = None
+    relaxed_x: np.ndarray | None = None
+    """The point a solver returned for a QP it did not solve within the tolerance, when it returns
+    one (an augmented-Lagrangian compromise on an infeasible QP); ``x`` is then None."""
 
 
 @dataclass
@@ -96,6 +99,8 @@ class RawResult:
     solve_time_s: float | None = None
     iterations: int = -1
     duals: np.ndarray | None = None
+    relaxed: bool = False
+    """Not solved, but ``x`` is the solver's compromise point (kept as :attr:`Solution.relaxed_x`)."""
 
 
 class SolverAdapter(ABC):
@@ -140,4 +145,5 @@ class SolverAdapter(ABC):
             primal_residual=qp.primal_residual(x) if ok else float("inf"),
             solver=self.name,
             duals=raw.duals if ok else None,
+            relaxed_x=x if raw.relaxed and x is not None and bool(np.all(np.isfinite(x))) else None,
         )

@@ -2,7 +2,8 @@
 
 Names: every installed qpsolvers backend by its own name (``piqp``, ``proxqp``, ``osqp``,
 ``quadprog``, ``highs``, ...; ``daqp`` and ``clarabel`` go through their own APIs: DAQP's is the
-fastest path, Clarabel's takes second-order cones), and CasADi conic plugins as ``casadi:<plugin>``.
+fastest path, Clarabel's takes second-order cones), CasADi conic plugins as ``casadi:<plugin>`` and,
+with the optional ``alglib`` extra, ALGLIB's dense QP solvers as ``alglib:<algorithm>``.
 Each backend family is imported in its own try block, so a package that is missing (or broken)
 removes only its names. A name is usable when its adapter imports and solves a tiny QP correctly;
 the check runs once per process. Capabilities (second-order cones, warm start) are the adapter
@@ -28,10 +29,13 @@ FAMILIES: dict[str, tuple[str, str]] = {
     "clarabel": ("wbc.solvers.clarabel_conic", "ClarabelAdapter"),
     "qpsolvers": ("wbc.solvers.qpsolvers_backend", "QpsolversAdapter"),
     "casadi": ("wbc.solvers.casadi_conic", "CasadiConicAdapter"),
+    "alglib": ("wbc.solvers.alglib_qp", "AlglibAdapter"),
 }
 """The adapter families; each is imported alone (a failing import removes only that family)."""
 EXTRA_SOLVERS = {"piqp": "piqp", "proxqp": "proxsuite", "osqp": "osqp", "quadprog": "quadprog", "highs": "highspy"}
 """Backends of the ``solvers`` extra (name: its PyPI package); DAQP and Clarabel are always installed."""
+ALGLIB_EXTRA = "pip install 'legged-waiter[alglib]' (xalglib, ALGLIB's free edition: GPLv3)"
+"""How to get the ``alglib:<algorithm>`` names (an optional extra, never a default: its license)."""
 OWN_API = ("daqp", "clarabel")
 """Backends with an adapter of their own: qpsolvers' adapter does not offer these names."""
 
@@ -69,6 +73,12 @@ def candidates() -> dict[str, Callable[..., SolverAdapter]]:
         for plugin in CANDIDATES:
             if ca.has_conic(plugin):
                 out[f"casadi:{plugin}"] = (lambda settings="default", p=plugin: conic(p, settings))
+    alglib = _load("alglib")
+    if alglib is not None:
+        from .alglib_qp import ALGORITHMS
+
+        for algorithm in ALGORITHMS:
+            out[f"alglib:{algorithm}"] = (lambda settings="default", a=algorithm: alglib(a, settings))
     return out
 
 
@@ -100,7 +110,7 @@ def usable_solvers() -> tuple[str, ...]:
 
 def solver_class(name: str) -> type[SolverAdapter]:
     """The adapter class behind ``name`` (for its capabilities); the name must be a candidate."""
-    family = name if name in OWN_API else ("casadi" if name.startswith("casadi:") else "qpsolvers")
+    family = name if name in OWN_API else next((f for f in ("casadi", "alglib") if name.startswith(f"{f}:")), "qpsolvers")
     return _load(family)
 
 
@@ -116,6 +126,8 @@ def require_solver(name: str, *, soc: bool = False, key: str = "controller.solve
     if name not in usable and name in EXTRA_SOLVERS and name not in candidates():
         raise WaiterError(f"{key} = {name!r} needs the {EXTRA_SOLVERS[name]} package: pip install 'legged-waiter[solvers]' "
                           f"(usable here: {', '.join(usable)})")
+    if name not in usable and name.startswith("alglib:") and _load("alglib") is None:
+        raise WaiterError(f"{key} = {name!r} needs ALGLIB: {ALGLIB_EXTRA} (usable here: {', '.join(usable)})")
     if name not in usable:
         raise UnknownNameError(key, name, usable)
     if soc and not supports_soc(name):
