@@ -176,7 +176,7 @@ def cmd_campaign(args) -> int:
         return EXIT_OK
     store = run_campaign(camp, out, jobs=args.jobs, executor=args.executor, address=args.address,
                          export_qps=args.export_qps, progress=not args.quiet, reuse=tuple(args.reuse or ()),
-                         overwrite=args.overwrite, retry_failed=args.retry_failed, relabel=args.relabel,
+                         overwrite=args.overwrite, retry_failed=args.retry_failed,
                          where=tuple(args.where or ()))
     rows = store.rows(camp.runs())
     ok = sum(str(r.get("success")).lower() == "true" for r in rows)
@@ -225,6 +225,15 @@ def cmd_plot(args) -> int:
         print(p)
     for n in notes:
         print(f"waiter: {n}", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_relabel(args) -> int:
+    from .campaign.relabel import relabel
+
+    marked, rerun = relabel(args.dir, args.jobs)
+    print(f"{args.dir}: {marked} rows marked with the current status rule, {len(rerun)} qp_failure runs made again"
+          + (f" ({', '.join(rerun)})" if rerun else ""))
     return EXIT_OK
 
 
@@ -351,6 +360,7 @@ EXAMPLES = {
     "analyze": ["waiter analyze results/paper"],
     "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
     "plot": ["waiter plot results/paper"],
+    "relabel": ["waiter relabel results/paper_formulation"],
     "report": ["waiter report results/paper                  # results/paper/report.html",
                "waiter report runs/quick --out quick.html"],
     "export-c": ["waiter export-c --out build/wbc_c"],
@@ -412,9 +422,6 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--export-qps", type=int, default=0, metavar="N", help="save N QPs per run (qpsolvers .npz) under DIR/qps/")
     c.add_argument("--reuse", action="append", metavar="DIR", help="copy finished runs with identical configs from another campaign directory (repeatable)")
     c.add_argument("--retry-failed", action="store_true", help="redo the runs that did not finish (status error, crashed or timeout_wall)")
-    c.add_argument("--relabel", action="store_true",
-                   help="bring a stored table to the current status rule (a run's status is its physical outcome): "
-                        "rows that cannot change are marked, qp_failure rows are run again; nothing else runs")
     c.add_argument("--where", action="append", metavar="KEY=VALUE",
                    help="run only the runs with this swept value (repeatable; e.g. scenario.seed=0); the rest stay for a later call")
     c.add_argument("--overwrite", action="store_true", help="let this campaign take over a directory that holds another one")
@@ -423,6 +430,11 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--yes", action="store_true", help="run a campaign of more than 2,000 runs")
     c.add_argument("--allow-custom", action="store_true", help="let the campaign's controller.custom import and run its module")
     c.set_defaults(func=cmd_campaign)
+    rl = add("relabel", "bring a stored campaign table to the current status rule (a run's status is its physical "
+                        "outcome): rows that cannot change are marked, qp_failure runs are made again from their stored configs")
+    rl.add_argument("dir", help="campaign directory (holds runs/ and configs/)")
+    rl.add_argument("--jobs", type=int, default=None, help="parallel runs (default: the number of cores)")
+    rl.set_defaults(func=cmd_relabel)
     rp = add("report", "one self-contained HTML page of a campaign (outcomes, statistics, every figure, the runs, "
                        "the campaign and the versions) to open in a browser")
     rp.add_argument("dir", help="campaign directory (holds runs.csv)")

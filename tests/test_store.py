@@ -134,13 +134,17 @@ def test_relabel_marks_the_rows_that_cannot_change_and_reruns_the_qp_failure_row
     _fake_results(store, specs[:2])
     _fake_results(store, specs[2:], status="qp_failure")
     for spec in specs:  # rows as the earlier code stored them: no status_rule
+        store.save_config(spec)
         result = store.result(spec)
         result["row"].pop("status_rule", None)
         store.result_path(spec).write_text(json.dumps(result))
     store.write_table(specs)
-    with pytest.raises(WaiterError, match="--relabel"):
+    with pytest.raises(WaiterError, match="waiter relabel"):
         load_runs(out)
-    run_campaign(tiny, str(out), jobs=1, progress=False, relabel=True)
+    from benchmarks.campaign.relabel import relabel
+
+    marked, rerun = relabel(out, jobs=1)
+    assert marked == 2 and rerun == [specs[2].run_id]
     df, _ = load_runs(out)
     assert set(df["status_rule"]) == {"outcome"}
     assert list(df["R"][:2]) == [0.37, 0.371]  # the marked rows are the stored ones, not re-run

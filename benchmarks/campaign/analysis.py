@@ -98,7 +98,7 @@ def _one_status_rule(df: pd.DataFrame, d: Path) -> None:
                f"{old} of its rows have the status qp_failure of the earlier rule (first_event), which did not say what "
                "happened to the object")
         raise WaiterError(f"{d / 'runs.csv'}: {why}; a status is now the run's physical outcome ({STATUS_RULE!r}): "
-                          f"bring the table to it with `waiter campaign CONFIG --out {d} --relabel`")
+                          f"bring the table to it with `waiter relabel {d}`")
 
 
 def numeric_columns(df: pd.DataFrame) -> list[str]:

@@ -195,7 +195,6 @@ def run_campaign(
     reuse: tuple[str, ...] = (),
     overwrite: bool = False,
     retry_failed: bool = False,
-    relabel: bool = False,
     where: tuple[str, ...] = (),
 ) -> CampaignStore:
     """Run every run of ``campaign`` that ``out`` does not hold yet; rebuild ``out/runs.csv``.
@@ -206,8 +205,6 @@ def run_campaign(
     ``overwrite``: take over a directory that holds another campaign.
     ``where``: run only the runs whose swept values match (:func:`~.grid.select_runs`); the others
     stay for a later call (the table holds the runs done so far).
-    ``relabel``: only bring the stored rows to the current status rule (:meth:`CampaignStore.relabel`:
-    the rows whose meaning cannot change are marked, the ``qp_failure`` rows' runs are run again).
     """
     from robots.errors import ParameterError, UnknownNameError
 
@@ -228,7 +225,7 @@ def run_campaign(
             spec.export_qps, spec.export_dir = export_qps, str(store.dir / "qps")
         for other in reuse:
             store.adopt(Path(other), specs)
-        todo = store.relabel(specs) if relabel else [s for s in specs if not store.done(s, retry_failed=retry_failed)]
+        todo = [s for s in specs if not store.done(s, retry_failed=retry_failed)]
         todo = select_runs(todo, list(where))
         for spec in todo:  # a run to redo: its old result goes, so the worker's write is the one kept
             store.result_path(spec).unlink(missing_ok=True)

@@ -228,25 +228,6 @@ class CampaignStore:
             n += 1
         return n
 
-    def relabel(self, specs: list[RunSpec]) -> list[RunSpec]:
-        """Bring stored rows made under the ``first_event`` status rule to :data:`STATUS_RULE`: a row
-        whose status is not ``qp_failure`` means the same under both rules (its first event was a
-        physical one, or there was none) and gets the rule written in; a ``qp_failure`` row's
-        outcome is unknown without its run, so its run is returned to be run again."""
-        from ..episode.stop import STATUS_RULE
-
-        rerun = []
-        for spec in specs:
-            result = self.result(spec)
-            if result is None or result["row"].get("status_rule") == STATUS_RULE:
-                continue
-            if result["row"].get("status") == "qp_failure":
-                rerun.append(spec)
-            else:
-                result["row"]["status_rule"] = STATUS_RULE
-                write_json_atomic(self.result_path(spec), result)
-        return rerun
-
     def rows(self, specs: list[RunSpec]) -> list[dict]:
         out = []
         for spec in specs:
@@ -257,7 +238,10 @@ class CampaignStore:
 
     def write_table(self, specs: list[RunSpec]) -> Path:
         """Rebuild ``runs.csv`` from the stored runs, in run order (atomic replace)."""
-        rows = self.rows(specs)
+        return self.write_rows(self.rows(specs))
+
+    def write_rows(self, rows: list[dict]) -> Path:
+        """``runs.csv`` of these rows, the columns in their first appearance's order (atomic replace)."""
         columns: list[str] = []
         for r in rows:
             columns.extend(k for k in r if k not in columns)

@@ -44,7 +44,7 @@ FAILURES = ("slip", "drop", "fall", "wall_contact", "controller_stopped", "timeo
 STATUS_RULE = "outcome"
 """What a row's ``status`` means, recorded in every row (``status_rule``): ``outcome``, the physical
 outcome above. Rows without it were made under ``first_event``, where a failed QP tick was itself a
-status (``qp_failure``) when it came first; ``waiter campaign ... --relabel`` brings such a table
+status (``qp_failure``) when it came first; ``waiter relabel DIR`` brings such a table
 to this rule, and the analysis does not mix the two."""
 CONTROLLER_STOPPED = "controller_stopped"
 STOP_EVENTS = ("drop", "fall", "wall_contact")
