@@ -263,20 +263,15 @@ def cmd_export_c(args) -> int:
     return EXIT_OK
 
 
+from .measure.args import TOOLS, HelpFormatter  # noqa: E402  (light: the tools' argument definitions)
+
+
 def cmd_tool(args) -> int:
     """The measurement tools: their own argument parsers, run as subcommands."""
     import importlib
 
     module = importlib.import_module(f"benchmarks.measure.{TOOLS[args.command][0]}")
     return module.main(args.rest, prog=f"waiter {args.command}")
-
-
-TOOLS = {
-    "latency": ("tick_latency", "tick latency per stage and solver, against the solver's own time"),
-    "qp-reduction": ("qp_reduction", "does a smaller form of the QP solve faster? (recorded QPs, DAQP)"),
-    "hard-case": ("hard_case", "one case under several planners: tray tilt and force angles over time"),
-    "qpbenchmark": ("qpbench", "run qpbenchmark on QPs exported by a campaign (--export-qps)"),
-}
 
 
 def _print_summary(s: dict) -> None:
@@ -360,6 +355,14 @@ EXAMPLES = {
     "analyze": ["waiter analyze results/paper"],
     "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
     "plot": ["waiter plot results/paper"],
+    "solvers": ["waiter solvers", "waiter run --set controller.solver=$(waiter solvers | sed -n 2p)   # the second usable one"],
+    "latency": ["waiter latency --solvers daqp,clarabel --scenes walk,course --seconds 4",
+                "waiter latency --scenes course --seconds 2 --replay 6 --out latency.md   # + terms and controller.step alone",
+                "waiter latency --set planner.com=mpc --scenes course"],
+    "qp-reduction": ["waiter qp-reduction --scenes walk,course --seconds 3 --out reduction.md"],
+    "hard-case": ["waiter hard-case --out build/hard_case --set object.friction=0.4 --set planner.speed=0.3"],
+    "qpbenchmark": ["waiter campaign quick --export-qps 5 --out runs/quick && waiter qpbenchmark runs/quick/qps",
+                    "waiter qpbenchmark runs/quick/qps --solvers daqp,osqp --settings default"],
     "relabel": ["waiter relabel results/paper_formulation"],
     "report": ["waiter report results/paper                  # results/paper/report.html",
                "waiter report runs/quick --out quick.html"],
@@ -371,7 +374,8 @@ EXAMPLES = {
 
 
 def _epilog(name: str) -> str:
-    return "examples:\n" + "\n".join(f"  {e}" for e in EXAMPLES.get(name, []))
+    examples = EXAMPLES.get(name, [])
+    return "examples:\n" + "\n".join(f"  {e}" for e in examples) if examples else ""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -390,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
         version = "unknown"
     ap.add_argument("--version", action="version", version=f"waiter (legged-waiter) {version}")
     sub = ap.add_subparsers(dest="command", required=True)
-    fmt = argparse.RawDescriptionHelpFormatter
+    fmt = HelpFormatter
 
     def add(name: str, help_: str):
         return sub.add_parser(name, help=help_, description=help_, epilog=_epilog(name), formatter_class=fmt)
@@ -462,20 +466,18 @@ def build_parser() -> argparse.ArgumentParser:
                     "a bare URDF: the draft description and its MJCF, default the current directory)")
     rb.add_argument("--tray-link", metavar="LINK", help="import of a bare URDF: the link the tray is fixed to")
     rb.set_defaults(func=cmd_robot)
-    for name, (_, help_) in TOOLS.items():
-        t = sub.add_parser(name, help=help_, description=f"{help_}; `waiter {name} --help` lists its options", add_help=False)
-        t.add_argument("rest", nargs=argparse.REMAINDER)
-        t.set_defaults(func=cmd_tool)
+    for name, (_, help_, arguments) in TOOLS.items():
+        arguments(add(name, help_))
+        sub.choices[name].set_defaults(func=cmd_tool)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
-    if argv and argv[0] in TOOLS:  # a tool parses its own options (argparse would take them as ours)
-        args = argparse.Namespace(command=argv[0], rest=argv[1:], func=cmd_tool)
-    else:
-        args = parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    if args.command in TOOLS:  # checked here; the tool parses the same arguments with the same definitions
+        args.rest = argv[argv.index(args.command) + 1:]
     import signal
 
     previous = install_stop_signals()

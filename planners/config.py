@@ -30,8 +30,11 @@ class PlannerConfig:
     ramp: float = 2.0
     """Seconds to reach the cruise speed (and to stop)."""
     stance_time: float = 0.15
+    """The trot's four-leg stance between two swings (s)."""
     swing_time: float = 0.115
+    """A diagonal pair's swing (s)."""
     step_height: float = 0.05
+    """Apex of a swing foot above its lift-off and touchdown heights (m)."""
     adapt_gait: bool = True
     """When the trot's swing would need more than 95 % of the leg joints' speed limit at ``speed``
     (planners/gait_limits.py), lengthen the swing and shorten the four-leg stance until it does not;
@@ -39,6 +42,7 @@ class PlannerConfig:
     com_drop: float = 0.05
     """Largest CoM height drop (m) while the object dips; the arm takes the rest."""
     raibert_gain: float = 0.5
+    """Raibert's feedback of the CoM velocity error on the footholds (s)."""
     foothold_height: str = "lift_off"
     """``blind`` footholds: the height a swing aims at: ``lift_off`` = the foot's own at lift-off;
     ``lowest_stance`` = the lower of that and the lowest foot that stays down and touches (a foot
@@ -62,12 +66,16 @@ class PlannerConfig:
     min_normal_force: float = DEFAULT_MIN_NORMAL_FORCE
     """Minimum normal force (N) of a stance foot, ramped in and out over ``normal_force_ramp_s``."""
     normal_force_ramp_s: float = 0.02
+    """Seconds over which a foot's normal-force bounds ramp before a lift-off and after a touchdown."""
     com: str = "offset"
     """The CoM's horizontal reference: ``offset`` = the object's plus the start offset (the paper's
     "+*"); ``mpc`` = the model-predictive plan of planners/com_mpc.py tracking it."""
     mpc_rate_hz: float = 50.0
+    """mpc: re-planning rate (Hz)."""
     mpc_knots: int = 12
+    """mpc: knots of the horizon."""
     mpc_horizon_s: float = 0.48
+    """mpc: length of the horizon (s)."""
     mpc_ground_friction: float = 0.3
     """mpc: the ground friction coefficient of the plan's cone (the controller's default)."""
     ocp_knots: int = 80
@@ -75,17 +83,22 @@ class PlannerConfig:
     ocp_duration: float = 0.0
     """ocp: fixed duration of the motion (s); 0 = free final time, traded against the other terms."""
     ocp_w_time: float = 1.0
+    """ocp: weight of the final time."""
     ocp_w_jerk: float = 1.0
+    """ocp: weight of the object's jerk."""
     ocp_w_margin: float = 10.0
     """ocp: weight of the mean cone utilisation (the friction margin)."""
     ocp_safety: float = 0.2
     """ocp: the tray forces stay within (1 - ocp_safety) of the cone."""
     ocp_max_tilt_deg: float = 15.0
+    """ocp: largest tilt of the tray (degrees)."""
     ocp_max_acc: float = 2.0
+    """ocp: largest acceleration of the object (m/s^2)."""
     ocp_cone: str = "inner"
     """ocp: the friction cone the plan keeps the tray forces in (inner | outer | exact); the
     controller's own cone is ``controller.cone``."""
     ocp_cone_edges: int = 4
+    """ocp: edges of the plan's pyramid (ocp_cone inner or outer)."""
 
     def validate(self) -> "PlannerConfig":
         if self.name not in OBJECT_PLANNERS:

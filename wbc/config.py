@@ -29,6 +29,7 @@ class ControllerConfig:
     """
 
     solver: str = "daqp"
+    """The QP backend (``waiter solvers`` lists those usable here); daqp is the fastest and the default."""
     solver_settings: str = "default"
     """A named profile of every backend's tolerances (``wbc.solvers.settings``): default |
     high_accuracy | low_accuracy | backend; the same profile for every solver keeps a comparison fair."""
@@ -36,14 +37,20 @@ class ControllerConfig:
     """``package.module:factory`` of a controller of one's own (``factory(robot, config)`` returns an
     object with ``reset(estimate)`` and ``step(estimate, refs, contact)``); empty: the whole-body QP."""
     cone: str = "inner"
+    """Friction-cone form of the tray and ground contacts: inner or outer pyramid of cone_edges edges, or the exact second-order cone (needs a conic solver, e.g. clarabel)."""
     cone_edges: int = 4
+    """Edges k of the pyramid approximation (3 to 64)."""
     object_task: str = "consistent"
+    """How the object's dynamics enter the QP: consistent ((1) hard, the tracking (11) softened in the cost), paper ((11) hard, (8) in the cost: the paper's form) or paper_literal (a documented variant without feedback)."""
     ground_friction: float = 0.3
+    """The controller's own ground friction coefficient for the feet's cones (see the class doc)."""
     rate_hz: float = 1000.0
+    """Control rate (Hz): one QP per tick."""
     velocity_filter_hz: float = 0.0
     """Cut-off (Hz) of the state estimate's first-order low-pass on the measured velocities (joints
     and base twist); 0: the measurements as they come."""
     observer: bool = True
+    """The momentum observer of paper IV-C.4 (an external force estimate at the trunk, fed back to the CoM task)."""
     observer_gain: float = 20.0
     """Bandwidth K_O of the observer (1/s): 80 % of a step in 0.08 s. Higher gains feed the tray
     contact's rattle back into the CoM task and sustain a rocking of small cubes on the tray."""
@@ -71,12 +78,19 @@ class ControllerConfig:
     residual_tol: float = 1e-6
     """Largest accepted constraint violation of a solve, relative to the QP's scale (QPData.scale)."""
     kp_com: list = field(default_factory=lambda: [2000.0, 2000.0, 2000.0])
+    """Proportional gains of the CoM task (x, y, z; N/m per kg of DogBot's mass, scaled to the robot's: wbc/gains.py)."""
     kd_com: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
+    """Derivative gains of the CoM task (x, y, z)."""
     kp_base: list = field(default_factory=lambda: [300.0, 300.0, 300.0])
+    """Proportional gains of the base orientation task (roll, pitch, yaw; scaled by the robot's composite inertia)."""
     kd_base: list = field(default_factory=lambda: [30.0, 30.0, 30.0])
+    """Derivative gains of the base orientation task."""
     kp_object: list = field(default_factory=lambda: [250.0] * 6)
+    """Proportional gains of the object's pose tracking (11) (x, y, z, then rotation)."""
     kd_object: list = field(default_factory=lambda: [50.0] * 6)
+    """Derivative gains of the object's pose tracking (11)."""
     kp_swing: float = 2500.0
+    """Proportional gain of the swing feet's task (1/s^2): 2500 / 100 is critically damped; the paper's public code has 250 / 50."""
     kd_swing: float = 100.0
     """PD gains of the swing feet's commanded acceleration in (14). The public code's 250 / 50 is
     overdamped with a slow pole at 5.6 rad/s (a time constant of 0.18 s, longer than a swing): as a
@@ -90,6 +104,7 @@ class ControllerConfig:
     a block's rim, or has not landed yet): its horizontal and upward velocity is braked by a cost
     instead of (10) (wbc/tasks/feet.py); 0: such a foot keeps its velocity."""
     q_com: list = field(default_factory=lambda: [50.0] * 6)
+    """Weights of the centroidal wrench task in the cost (force x, y, z, torque x, y, z)."""
     q_object: list = field(default_factory=lambda: [1e4] * 3 + [1e5] * 3)
     """Weights of (8) on G F_c - F_b,ref (object_task = paper, paper_literal), wrench units: ten times
     the paper's public values (1e3, 1e4), with which the QP's tray forces fall short of the real ones
@@ -105,7 +120,9 @@ class ControllerConfig:
     then this cost pulls the trunk to move the foot: with 1e4 the robot falls on the default course,
     with 1000 (and kd_stance = 0) its slip is 1.46 mm against 0.71 with 300."""
     w_acc: float = 1e-3
+    """Regularisation weight on the accelerations v_dot."""
     w_force: float = 1e-4
+    """Regularisation weight on the contact forces (F_hat Lambda: comparable across cone_edges)."""
     joint_limit_horizon: float = 0.01
     """Horizon (s) over which the joint position and speed limits become acceleration bounds."""
     joint_brake_acc: float = 100.0

@@ -21,11 +21,13 @@ WARM_ENV = "LEGGED_WAITER_WARM"
 
 
 def warm_configs(configs: list[dict]) -> list[dict]:
-    """One run config per distinct (robot, object side, scenario, planner, terms backend): what the
-    robot terms and the planned object path depend on."""
+    """One run config per distinct (robot, object side, scenario but its seed, planner, terms
+    backend): what the robot terms and the planned object path depend on (a seed's perturbed start
+    moves the path, so seeds are not warmed one by one)."""
     seen, out = set(), []
     for values in configs:
-        key = json.dumps([values.get("robot"), values.get("object", {}).get("side"), values.get("scenario"),
+        scenario = {k: v for k, v in values.get("scenario", {}).items() if k != "seed"}
+        key = json.dumps([values.get("robot"), values.get("object", {}).get("side"), scenario,
                           values.get("planner"), {k: values.get("controller", {}).get(k) for k in ("terms", "codegen")}],
                          sort_keys=True, default=str)
         if key not in seen:

@@ -52,7 +52,7 @@ class ScenarioConfig:
 @dataclass
 class RobotConfig:
     name: str = "dogbot_arm"
-    """A shipped robot (``waiter robots`` lists them): dogbot_arm (the paper's DogBot V4 + arm), b1_z1,
+    """A shipped robot (``waiter robot list`` lists them): dogbot_arm (the paper's DogBot V4 + arm), b1_z1,
     anymal_kinova."""
     description: str = ""
     """A robot description file of one's own (``robot.toml``, see docs/robots.md); it wins over ``name``."""
@@ -71,8 +71,11 @@ class RobotConfig:
 @dataclass
 class ObjectConfig:
     mass: float = 0.3
+    """The object's mass (kg); the paper's grid: 0.2, 0.3, 0.4."""
     friction: float = 0.7
+    """Coulomb friction coefficient mu between the tray and the object (the true cone of R); the paper's grid: 0.4, 0.7, 1.0."""
     side: float = 0.08
+    """Edge length d of the cubic object (m); the paper's grid: 0.06, 0.08, 0.1."""
 
     def validate(self) -> "ObjectConfig":
         self.spec()
@@ -85,11 +88,15 @@ class ObjectConfig:
 @dataclass
 class SimConfig:
     timestep: float = 0.001
+    """MuJoCo's time step (s); the controller runs every 1 / (timestep x controller.rate_hz) steps."""
     ground_friction: float = 1.0
+    """Friction coefficient of the floor and the blocks in the simulator (the controller assumes controller.ground_friction)."""
     push_force: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
     """A force (N, world) applied at the trunk's origin from push_start for push_duration (s)."""
     push_start: float = 0.0
+    """Start of the push_force (s of simulated time)."""
     push_duration: float = 0.0
+    """Length of the push_force (s); 0: no push."""
 
     def validate(self) -> "SimConfig":
         require_positive("sim.timestep", self.timestep)

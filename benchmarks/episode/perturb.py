@@ -32,15 +32,25 @@ from robots.scenes import Scene
 @dataclass
 class PerturbConfig:
     pose_offset_m: float = 0.0
+    """Start offset of robot and object together: x and y uniform in +- this (m)."""
     pose_offset_deg: float = 0.0
+    """Start heading offset (yaw about the base) uniform in +- this (degrees)."""
     object_offset_m: float = 0.0
+    """Placement error of the object on the tray, uniform in +- this along the tray's x and y (m); the controller believes the object centred."""
     joint_pos_noise: float = 0.0
+    """Standard deviation of the Gaussian noise on the measured joint positions (rad), each tick."""
     joint_vel_noise: float = 0.0
+    """Standard deviation of the noise on the measured joint velocities (rad/s), each tick."""
     base_vel_noise: float = 0.0
+    """Standard deviation of the noise on the measured base twist (m/s and rad/s), each tick."""
     push_max_n: float = 0.0
+    """Largest magnitude of the one random horizontal push at the trunk (N); its direction and start (middle 80 % of the walk) are drawn too."""
     push_duration_s: float = 0.1
+    """Length of the random push (s)."""
     actuation_delay: bool = False
+    """Apply each tick's torques one tick late."""
     torque_noise_nm: float = 0.0
+    """Standard deviation of the Gaussian noise on the applied torques (N m)."""
 
     def validate(self) -> "PerturbConfig":
         from robots.errors import ParameterError

@@ -11,7 +11,6 @@ pyramid's face angle atan(mu cos(pi / k)). PNG + SVG, and a CSV of the curves' s
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -35,11 +34,9 @@ def force_angle_deg(forces: np.ndarray) -> np.ndarray:
 
 
 def main(argv: list[str] | None = None, prog: str = "waiter hard-case") -> int:
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
-    ap.add_argument("--out", required=True, help="output path without extension")
-    ap.add_argument("--planners", default="paper,quintic,ocp,paper+mpc")
-    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
-    args = ap.parse_args(argv)
+    from .args import parser
+
+    args = parser("hard-case", prog, __doc__.split("\n")[0]).parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")

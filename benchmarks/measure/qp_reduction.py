@@ -1,6 +1,6 @@
 """Does a smaller form of the whole-body QP solve faster?
 
-    waiter qp-reduction [--scene walk] [--seconds 2] [--every 3] [--markdown FILE]
+    waiter qp-reduction [--scenes walk] [--seconds 2] [--every 3] [--out FILE]
 
 Records the QPs of a closed-loop run (default controller; a :class:`~benchmarks.episode.QPRecorder`
 hook), then solves every recorded QP with DAQP (the fastest backend here) in equivalent forms,
@@ -23,7 +23,6 @@ Hessian DAQP factorises, the largest difference of the recovered z from the full
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 
@@ -127,13 +126,14 @@ def compare(qps: list[QPData], nv: int) -> list[dict]:
 
 
 def main(argv: list[str] | None = None, prog: str = "waiter qp-reduction") -> int:
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
-    ap.add_argument("--scene", default="walk", help="scene to record the QPs from (stand, walk, course)")
-    ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds to record")
-    ap.add_argument("--every", type=int, default=3, help="keep every k-th tick's QP")
-    ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
-    args = ap.parse_args(argv)
-    qps, nv = record_qps(args.scene, args.seconds, args.every)
+    from .args import parser
+
+    args = parser("qp-reduction", prog, __doc__.split("\n\n")[0]).parse_args(argv)
+    scenes = [x for x in args.scenes.split(",") if x]
+    qps, nv = [], 0
+    for scene in scenes:
+        more, nv = record_qps(scene, args.seconds, args.every)
+        qps += more
     rows = compare(qps, nv)
     med = lambda x: f"{np.median(x):.0f} / {np.percentile(x, 99):.0f}"  # noqa: E731
     lines = [
@@ -144,12 +144,12 @@ def main(argv: list[str] | None = None, prog: str = "waiter qp-reduction") -> in
         sizes = ", ".join(f"{n} / {m}" for n, m in r["sizes"])
         lines.append(f"| {r['form']} | {r['count']} | {sizes} | {med(r['reduce'])} | {med(r['solve'])} | {med(r['total'])} | "
                      f"{r['cond']:.1e} | {r['err']:.1e} | {r['viol']:.1e} |")
-    head = (f"{len(qps)} QPs of the {args.scene} scene ({args.seconds:g} s, one tick in {args.every}); "
+    head = (f"{len(qps)} QPs of the {', '.join(scenes)} scene{'s' if len(scenes) > 1 else ''} ({args.seconds:g} s each, one tick in {args.every}); "
             "times median / p99 in microseconds")
     print(head)
     print("\n".join(lines))
-    if args.markdown:
-        with open(args.markdown, "w") as fh:
+    if args.out:
+        with open(args.out, "w") as fh:
             fh.write(f"{head}; command: waiter qp-reduction {' '.join(argv if argv is not None else sys.argv[1:])}\n\n")
             fh.write("\n".join(lines) + "\n")
     return 0

@@ -2,7 +2,7 @@
 
     waiter latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand,walk]
                    [--terms numeric,symbolic] [--codegen jit,vm] [--tick fused,staged]
-                   [--repeat N] [--fresh-cache] [--replay SECONDS] [--markdown FILE]
+                   [--repeat N] [--fresh-cache] [--replay SECONDS] [--out FILE]
 
 For every solver, robot-terms backend (``controller.terms``), evaluation mode (``controller.codegen``)
 and tick (``controller.tick``: the fused compiled call, or staged) it runs the closed loop for the
@@ -23,7 +23,6 @@ adds the robot terms + ``controller.step`` alone on S seconds of recorded course
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import tempfile
@@ -128,22 +127,9 @@ def _fmt(x: np.ndarray) -> str:
 def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
     from wbc.solvers import usable_solvers
 
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
-    ap.add_argument("--solvers", default="daqp", help="comma-separated solver names (all: every usable one)")
-    ap.add_argument("--scenes", default="stand,walk", help="comma-separated scenes (stand, walk, course)")
-    ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per configuration and scene")
-    ap.add_argument("--codegen", default="jit", help="comma-separated evaluation modes: jit, vm")
-    ap.add_argument("--terms", default="symbolic", help="comma-separated robot-term backends: numeric, symbolic")
-    ap.add_argument("--tick", default="auto", help="comma-separated ticks: auto, fused, staged")
-    ap.add_argument("--repeat", type=int, default=1, help="interleaved repetitions of every row, pooled")
-    ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
-    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                    help="another config key for every row (repeatable), e.g. planner.com=mpc")
-    ap.add_argument("--replay", type=float, default=0.0, metavar="SECONDS",
-                    help="also time the robot terms + controller.step alone on this many seconds of recorded"
-                         " course states (3 shuffled passes; the --set keys apply)")
-    ap.add_argument("--markdown", default="", help="also write the table to this Markdown file")
-    args = ap.parse_args(argv)
+    from .args import parser
+
+    args = parser("latency", prog, __doc__.split("\n\n")[0]).parse_args(argv)
     solvers = list(usable_solvers()) if args.solvers == "all" else [s for s in args.solvers.split(",") if s]
     if args.fresh_cache:
         os.environ["LEGGED_WAITER_CACHE"] = tempfile.mkdtemp(prefix="waiter-cache-")
@@ -182,8 +168,8 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
                   "| robot terms | controller.step | terms + step |", "|---|---|---|",
                   f"| {_fmt(rp['terms'])} | {_fmt(rp['step'])} | {_fmt(rp['sum'])} |"]
     print("\n".join(lines))
-    if args.markdown:
-        with open(args.markdown, "w") as fh:
+    if args.out:
+        with open(args.out, "w") as fh:
             fh.write("Stage times in microseconds (median / p99 / max), "
                      f"{args.seconds:g} s of simulated time per row and repetition ({args.repeat} interleaved, pooled); command: waiter latency "
                      f"{' '.join(argv if argv is not None else sys.argv[1:])}\n\n")
