@@ -161,3 +161,13 @@ def test_where_runs_a_slice_and_leaves_the_rest_for_later(tmp_path, tiny):
     with pytest.raises(WaiterError, match="allowed"):
         select_runs(tiny.runs(), ["object.side=0.1"])
     assert [s.swept["object.mass"] for s in select_runs(tiny.runs(), ["object.mass=0.4"])] == [0.4]
+
+
+def test_wilson_intervals_hold_the_rate_even_at_zero_and_all_successes():
+    from benchmarks.campaign.plots import wilson_interval
+
+    for k, n in ((0, 4), (4, 4), (2, 4), (27, 27), (0, 1)):
+        lo, hi = wilson_interval(k, n)
+        assert 0.0 <= lo <= k / n + 1e-12 and k / n - 1e-12 <= hi <= 1.0
+    lo, hi = wilson_interval(4, 4)
+    assert lo < 0.6 < hi  # n = 4 says little: the interval is wide

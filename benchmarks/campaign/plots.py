@@ -214,8 +214,12 @@ def plot_compare(df, factor, out, title) -> list[Path]:
             ns = n
         else:
             cells = [_cell(_values(df, m), df[factor] == lv) for lv in levels]
-            mean, err, ns = [c[0] for c in cells], [c[1] for c in cells], [c[2] for c in cells]
-        ax.bar(x, np.nan_to_num(mean), yerr=np.nan_to_num(err), capsize=3, color=colors, alpha=0.85)
+            mean, ns = [c[0] for c in cells], [c[2] for c in cells]
+            sd = np.nan_to_num([c[1] for c in cells])
+            err = np.array([np.minimum(sd, np.nan_to_num(mean)), sd])  # no whisker below zero (counts, times, lengths)
+        # a Wilson bound equal to the rate can come out a rounding error past it: whiskers are >= 0
+        ax.bar(x, np.nan_to_num(mean), yerr=np.clip(np.nan_to_num(np.asarray(err, float)), 0.0, None), capsize=3,
+               color=colors, alpha=0.85)
         for xi, (mv, n_) in enumerate(zip(mean, ns)):
             ax.annotate("no data" if n_ == 0 or not np.isfinite(mv) else f"n={n_}", (xi, 0), fontsize=6, ha="center",
                         xytext=(0, 2), textcoords="offset points", rotation=90 if len(levels) > 8 else 0)
