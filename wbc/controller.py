@@ -131,7 +131,9 @@ class WholeBodyController:
             *tasks,
         ]
         for task in self.tasks:
+            builder.origin = task.name
             task.build(builder, sym)
+        builder.origin = ""
         builder.add_linear_map("tray_forces", ca.vec(sym.F_c))
         builder.add_linear_map("ground_forces", ca.vec(sym.F_gr))
         self.builder, self.symbols = builder, sym
@@ -160,6 +162,8 @@ class WholeBodyController:
         self.solver = make_solver(cfg.solver, soc=exact, settings=cfg.solver_settings)
         self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact, settings=cfg.solver_settings) for n in cfg.fallbacks]
         self._have_x = False
+        self.last_solution: Solution | None = None
+        """The staged tick's last solve (its ``relaxed_x`` when it failed with a compromise point)."""
         self.out = ControlOutput(self.tau, tray_forces=self.tray_forces, ground_forces=self.ground_forces,
                                  base_force_estimate=self.obs_base_force if self.observer is not None else None)
         self.failures = 0
@@ -245,7 +249,7 @@ class WholeBodyController:
                 ok, status = self._fallback(Solution(None, "daqp failed in the fused tick", False, 0.0, solver="daqp"))
         else:
             self.compiled()
-            sol = self.solver.solve(self.qp, self._x if self._have_x else None)
+            sol = self.last_solution = self.solver.solve(self.qp, self._x if self._have_x else None)
             out.raw_solve_time_s = sol.solve_time_s
             if self._accepted(sol):
                 ok, status = True, sol.status

@@ -95,6 +95,11 @@ class QPBuilder:
     _bounds: dict = field(default_factory=dict)
     _maps: dict = field(default_factory=dict)
     _extra: dict = field(default_factory=dict)
+    origin: str = ""
+    """The name of the task adding rows now (the controller sets it around each task's ``build``):
+    every equality and inequality row records it (:meth:`row_origins`)."""
+    _eq_origin: list = field(default_factory=list)
+    _in_origin: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.z = ca.SX.sym("zeta", self.layout.size)
@@ -138,12 +143,14 @@ class QPBuilder:
     def add_equality(self, expr: ca.SX) -> None:
         """Add expr(zeta) = 0 (affine in zeta)."""
         self._eq.append(expr)
+        self._eq_origin += [self.origin] * expr.numel()
 
     def add_inequality(self, expr: ca.SX, lower, upper) -> None:
         """Add lower <= expr(zeta) <= upper (affine in zeta; bounds may be parameters or +-inf; equal
         bounds make the row an equality of that tick)."""
         n = expr.numel()
         self._in.append((expr, _as_sx(lower, n), _as_sx(upper, n)))
+        self._in_origin += [self.origin] * n
 
     def add_second_order_cone(self, expr: ca.SX) -> None:
         """Add (t, x) in SOC: ||expr[1:]|| <= expr[0], for a 3-vector affine in zeta."""
@@ -161,6 +168,12 @@ class QPBuilder:
     def set_bounds(self, name: str, lower, upper) -> None:
         """Bounds on a whole variable block (numbers or parameter expressions of the block's size)."""
         self._bounds[name] = (lower, upper)
+
+    def row_origins(self) -> tuple[list[str], list[str], list[str]]:
+        """Which task made each equality row, each inequality row, and which variable block each
+        bound belongs to: the names to read an infeasible QP's violated rows by."""
+        bounds = [name for name, (a, b) in self.layout.blocks.items() for _ in range(b - a)]
+        return list(self._eq_origin), list(self._in_origin), bounds
 
     # -- assembly ---------------------------------------------------------------------------
     @property

@@ -49,8 +49,9 @@ LARGE_CAMPAIGN = 2_000
 WALL_PER_SIM_S = 1.0 / 3.0
 """Wall seconds per simulated second of one run (the default controller on a 2-core AMD EPYC runs
 3-4x real time), for a campaign's time estimate."""
-SETUP_PER_RUN_S = 4.0
-"""Wall seconds a run spends starting (imports, loading the compiled libraries, scene and plan)."""
+SETUP_PER_RUN_S = 1.0
+"""Wall seconds a run spends starting and finishing (forked from the warmed worker server: the
+scene, the controller's compiled functions and the plan; the summary and its row)."""
 
 
 def flatten(values: dict, prefix: str = "") -> dict[str, Any]:
@@ -251,6 +252,10 @@ def select_runs(specs: list[RunSpec], where: list[str]) -> list[RunSpec]:
     return [s for s in specs if all((s.variant if k == "variant" else s.swept.get(k)) == v for k, v in wanted.items())]
 
 
+SLOW_SOLVERS = {"alglib:denseaul": 75.0, "alglib:bleic": 55.0, "alglib:denseipm": 12.0, "clarabel": 12.0, "osqp": 12.0}
+"""Rough wall time per simulated second relative to DAQP's, from the solvers campaign (results/solvers)."""
+
+
 def estimate_wall_s(specs: list[RunSpec], jobs: int) -> float:
     """A rough wall time of ``specs`` on ``jobs`` parallel workers (s): each run's simulated length
     (``scenario.duration``, or its scenario's own: the path at the cruise speed with the ramps, the
@@ -265,5 +270,5 @@ def estimate_wall_s(specs: list[RunSpec], jobs: int) -> float:
         else:
             length = sc["walk_length"] if sc["name"] == "walk" and sc["walk_length"] > 0 else 3.4
             sim = length / pl["speed"] + pl["ramp"] + pl["start_delay"] + 2.0
-        total += sim * WALL_PER_SIM_S + SETUP_PER_RUN_S
+        total += sim * WALL_PER_SIM_S * SLOW_SOLVERS.get(spec.config["controller"]["solver"], 1.0) + SETUP_PER_RUN_S
     return total / max(1, min(jobs, len(specs)))

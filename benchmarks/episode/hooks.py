@@ -95,3 +95,39 @@ class QPExporter:
         path = Path(self.directory) / f"tick{info.k:06d}.npz"
         to_qpsolvers_problem(qp).save(str(path))
         self.written.append(path)
+
+
+@dataclass
+class QPConflicts:
+    """A hook: at each tick whose QP was not solved but the solver returned a compromise point
+    (ALGLIB's AUL on an infeasible QP: ``Solution.relaxed_x``), which rows that point violates,
+    grouped by the task that made them (``QPBuilder.row_origins``) with the largest violation of
+    each group: when, and which rows of the QP conflict. Keeps the first ``limit`` such ticks in
+    :attr:`events` (``t``, ``k``, ``violated``: (group, violation) largest first)."""
+
+    limit: int = 50
+    rel_tol: float = 1e-6
+    """A row counts as violated beyond this fraction of the QP's scale (QPData.scale)."""
+    events: list = field(default_factory=list)
+
+    def __call__(self, info: TickInfo) -> None:
+        out, ctl = info.output, info.controller
+        sol = getattr(ctl, "last_solution", None)
+        if out.success or sol is None or sol.relaxed_x is None or len(self.events) >= self.limit:
+            return
+        x, qp = sol.relaxed_x, ctl.qp
+        eq, ineq, bounds = ctl.builder.row_origins()
+        a = qp.A_in @ x
+        residuals = (
+            (eq, np.abs(qp.A_eq @ x - qp.b_eq), "equality"),
+            (ineq, np.maximum(np.maximum(qp.l_in - a, a - qp.u_in), 0.0), "inequality"),
+            (bounds, np.maximum(np.maximum(qp.lbz - x, x - qp.ubz), 0.0), "bound"),
+        )
+        tol = self.rel_tol * qp.scale()
+        worst: dict[str, float] = {}
+        for origins, r, kind in residuals:
+            for origin, v in zip(origins, r):
+                if v > tol:
+                    key = f"{origin or 'untagged'} {kind}"
+                    worst[key] = max(worst.get(key, 0.0), float(v))
+        self.events.append({"t": info.t, "k": info.k, "violated": sorted(worst.items(), key=lambda kv: -kv[1])})

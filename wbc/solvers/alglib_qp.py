@@ -39,10 +39,12 @@ from xalglib import xalglib as _xa  # noqa: E402  (the optional extra: a missing
 
 ALGORITHMS = ("denseaul", "denseipm", "bleic")
 """ALGLIB's QP algorithms offered as ``alglib:<name>``."""
-AUL_RHO = 1000.0
+AUL_RHO = 1.0e4
 """The AUL's penalty. ALGLIB's manual asks for at least 10 max(S' diag(H) S) with S the variable
-scale; with the Hessian-diagonal scale used here that bound is 10, and 100x it keeps the violation
-of a feasible QP's rows near the tolerance in few outer iterations."""
+scale; with the Hessian-diagonal scale used here that bound is 10. These QPs need far more: with
+1000 the AUL left feasible QPs of the paper grid (DAQP and Clarabel solve them to 1e-13) violated
+by up to 98 (their scale ~1200) in its 10 outer iterations, in the floating-base (9) and object
+(11) equality rows; with 1e4 it solves them within 1e-6 (results/README.md, paper_controller)."""
 AUL_OUTER_ITERATIONS = 10
 """The AUL's outer (multiplier) iterations: ALGLIB's automatic choice (what 0 selects) written out."""
 DT_REAL, OWN_CALLER = 3, 1
