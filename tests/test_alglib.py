@@ -117,3 +117,17 @@ def test_the_aul_settings_are_stated():
     a = AlglibAdapter("denseaul")
     d = a.describe()
     assert d["rho"] == alglib_qp.AUL_RHO and d["outer_iterations"] == alglib_qp.AUL_OUTER_ITERATIONS and d["eps"] == 1e-7
+
+
+def test_qp_conflicts_names_the_rows_an_infeasible_qp_violates():
+    """The stand with a 500 N minimum normal force per foot (more than the robot weighs): the AUL's
+    compromise violates the feet's force rows or the floating-base dynamics, and the hook says so
+    for every failed tick, with the task that made each row."""
+    from benchmarks.episode import QPConflicts
+
+    hook = QPConflicts(limit=5)
+    run_episode(load_config(None, [*INFEASIBLE_STAND, "controller.on_failure=apply"]), hooks=[hook])
+    assert len(hook.events) == 5 and hook.events[0]["k"] == 0
+    groups = {g.split()[0] for e in hook.events for g, _ in e["violated"]}
+    assert groups & {"feet", "floating_base_dynamics", "friction_cones"}, groups
+    assert all(v > 0 for e in hook.events for _, v in e["violated"])

@@ -5,7 +5,9 @@ when it came first) means the same under the current one (:data:`~benchmarks.epi
 the physical outcome) unless its status is ``qp_failure``: its first event was a physical one, or
 there was none. Those rows get the rule written in. A ``qp_failure`` row does not say what
 happened to the object, so its run is made again from its stored config (``configs/<id>.json``,
-by the current code; the row keeps its index, id and swept values). Nothing else runs. The
+as ``waiter run`` reads it: a key added since takes the value the older code behaved as,
+``benchmarks.config.ADDED_SINCE``; by the current code; the row keeps its index, id and swept
+values). Nothing else runs. The
 directory does not need its campaign file: stored tables whose campaign file has changed since
 are relabelled as they are.
 """
@@ -15,6 +17,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..config import read_config_file
 from ..episode.stop import STATUS_RULE
 from .executors import default_jobs, run_local
 from .grid import RunSpec
@@ -75,7 +78,7 @@ def relabel(directory: str | Path, jobs: int | None = None) -> tuple[int, list[s
             config = store.dir / "configs" / f"{p.stem}.json"
             if not config.is_file():
                 raise WaiterError(f"{p}: a qp_failure row whose config {config} is missing: it cannot be run again")
-            rerun.append(_spec(row, json.loads(config.read_text()), timeout_s))
+            rerun.append(_spec(row, read_config_file(config), timeout_s))  # as `waiter run` reads it (keys added since)
         if rerun:
             run_local(store, rerun, jobs or default_jobs(), lambda spec, row: None)
         store.write_rows(store.all_rows())
