@@ -5,6 +5,7 @@ values that would hang, bad files given to the analysis and the log loader."""
 
 import json
 import os
+import re
 import resource
 import signal
 import subprocess
@@ -238,7 +239,8 @@ def test_a_large_campaign_needs_yes_and_a_dry_run_writes_nothing(tmp_path):
     assert time.monotonic() - t0 < 30
     res = _waiter("campaign", str(big), "--dry-run", "--out", str(tmp_path / "out"))
     assert res.returncode == 0, res.stderr
-    assert "2100 runs" in res.stderr and " h with --jobs" in res.stderr and "and 2095 more; nothing was written" in res.stdout
+    assert "2100 runs" in res.stderr and re.search(r"about [\d.]+ (h|min) with --jobs", res.stderr)
+    assert "and 2095 more; nothing was written" in res.stdout
     assert not (tmp_path / "out").exists()
 
 
