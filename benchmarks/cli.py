@@ -32,6 +32,7 @@ if offscreen_gl():
 from robots.errors import WaiterError  # noqa: E402
 
 from .atomic import atomic_open  # noqa: E402
+from .measure.args import TOOLS, HelpFormatter  # noqa: E402  (light: the tools' argument definitions)
 from .outputs import output_dir, output_file, refuse_clashes, write_text_atomic  # noqa: E402
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_OUTPUT, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -261,9 +262,6 @@ def cmd_export_c(args) -> int:
     print(f"robot terms: {json.loads(files['layout'].read_text())['robot_terms']}")
     print(f"how to call it: {files['source'].parent / 'README.md'}")
     return EXIT_OK
-
-
-from .measure.args import TOOLS, HelpFormatter  # noqa: E402  (light: the tools' argument definitions)
 
 
 def cmd_tool(args) -> int:

@@ -176,7 +176,6 @@ def plot_interaction(df, a, b, out, title) -> list[Path]:
     fig, axes = plt.subplots(2, 2, figsize=(8.0, 5.6))
     la, lb = _levels(df, a), _levels(df, b)
     x = np.arange(len(la))
-    handles = []
     for ax, (m, label) in zip(axes.ravel(), PAPER_METRICS.items()):
         vals = _values(df, m)
         handles = []
