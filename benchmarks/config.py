@@ -54,12 +54,20 @@ RUN_ID = re.compile(r"[0-9a-f]{12}")
 """A run's id: the first 12 hex digits of its resolved config's SHA-256 (:func:`config_digest`)."""
 DIGEST_OMITS_AT_DEFAULT = ("robot",)
 """Sections whose default value is not part of a run's id (the robot: every run before it was DogBot's)."""
+DIGEST_PROFILE_NAMES = {"closed_loop": "default", "default": "backend", "low_accuracy": "low_accuracy@1e-3"}
+"""The names of ``controller.solver_settings``'s profiles as a run's id spells them: the names they
+had before version 0.4 (``wbc.solvers.settings.RENAMED``), so that a stored run keeps its id; a
+profile whose old name meant other targets gets a name no earlier run has."""
 
 
-def config_digest(values: dict[str, dict[str, Any]]) -> str:
+def config_digest(values: dict[str, dict[str, Any]], profile_names: dict[str, str] = DIGEST_PROFILE_NAMES) -> str:
     """The run id of a config's nested values (:meth:`Config.digest`; also of a stored run config as
-    it is on disk, to tell an edited ``configs/<id>.json`` from its id)."""
+    it is on disk, to tell an edited ``configs/<id>.json`` from its id); ``profile_names`` spells the
+    settings profile as the id does (empty: as written, the id of a config written before 0.4)."""
     d = dict(values)
+    ctrl = d.get("controller")
+    if isinstance(ctrl, dict) and ctrl.get("solver_settings") in profile_names:
+        d["controller"] = {**ctrl, "solver_settings": profile_names[ctrl["solver_settings"]]}
     for sec in DIGEST_OMITS_AT_DEFAULT:
         if sec in d and d[sec] == dataclasses.asdict(Config.__dataclass_fields__[sec].default_factory()):
             del d[sec]
@@ -188,11 +196,15 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
+        targets = None
         if isinstance(data, dict) and isinstance(data.get("config"), dict):  # a run summary
+            targets = (data.get("controller") or {}).get("solver_targets")
             data = data["config"]
         if not isinstance(data, dict):
             raise ConfigError(f"config file {str(p)!r}: expected a JSON object of sections")
-        if p.parent.name == "configs" and RUN_ID.fullmatch(p.stem) and config_digest(data) != p.stem:
+        run_id = p.stem if p.parent.name == "configs" and RUN_ID.fullmatch(p.stem) else None
+        data = profile_names_today(data, run_id, targets, str(p))
+        if run_id and config_digest(data) != run_id:
             raise ConfigError(f"config file {str(p)!r}: its content is run {config_digest(data)}, not the run {p.stem} its name says "
                               "(edited after its campaign stored it); copy it under another name to run the edited config")
         for (section, key), value in ADDED_SINCE.items():
@@ -203,6 +215,31 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+
+
+def profile_names_today(data: dict, run_id: str | None = None, targets: dict | None = None, origin: str = "config") -> dict:
+    """``data`` with a ``controller.solver_settings`` written before version 0.4 under today's name
+    (``wbc.solvers.settings.RENAMED``). A name that is no profile now is old; ``default`` and
+    ``low_accuracy`` are old when the run's id (``configs/<id>.json``) or the targets a run summary
+    recorded say so; otherwise a name is today's."""
+    from wbc.solvers.settings import PROFILES, RENAMED
+
+    ctrl = data.get("controller")
+    name = ctrl.get("solver_settings") if isinstance(ctrl, dict) else None
+    if not isinstance(name, str) or name not in RENAMED:
+        return data
+    if name in PROFILES:
+        if run_id is not None:
+            old = config_digest(data) != run_id and config_digest(data, profile_names={}) == run_id
+        else:
+            old = targets is not None and targets != PROFILES[name].describe()
+        if not old:
+            return data
+    new = RENAMED[name]
+    if new is None:
+        raise ConfigError(f"{origin}: controller.solver_settings = {name!r} is a profile of before version 0.4 (1e-4 targets) that no "
+                          f"profile has now; allowed: {', '.join(PROFILES)} (low_accuracy is 1e-3, mid_accuracy 1e-6)")
+    return {**data, "controller": {**ctrl, "solver_settings": new}}
 
 
 def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Config:

@@ -10,6 +10,7 @@ from helpers import controller_at_start, stand, swing_refs
 from wbc.cones import inside_cone, inside_polyhedral
 from wbc.config import ControllerConfig
 from wbc.solvers import make_solver, usable_solvers
+from wbc.solvers.settings import PROFILES
 
 MODES = {
     "four_legs": [True, True, True, True],
@@ -134,7 +135,7 @@ def test_a_failing_backend_import_removes_only_that_backend(monkeypatch):
 ITERATIVE = ("clarabel", "piqp", "proxqp")  # OSQP polishes its answer: exact at any profile it converges in
 
 
-@pytest.mark.parametrize("profile", ["default", "high_accuracy", "low_accuracy", "backend"])
+@pytest.mark.parametrize("profile", list(PROFILES))
 def test_every_backend_accepts_every_settings_profile(mode_qps, profile):
     """Each profile's options are valid for every backend (a rejected option name would fail the
     solve): every backend returns a solution of a four-legged stance QP under every profile. OSQP's
@@ -149,7 +150,7 @@ def test_every_backend_accepts_every_settings_profile(mode_qps, profile):
 @pytest.mark.parametrize("name", [n for n in ITERATIVE if n in usable_solvers()])
 def test_the_settings_profile_sets_the_accuracy(mode_qps, name):
     """An iterative backend asked for 1e-9 ends closer to DAQP's (active-set, exact) optimum than the
-    same backend asked for 1e-4, in objective gap plus constraint violation: the profile reaches
+    same backend asked for 1e-3, in objective gap plus constraint violation: the profile reaches
     the backend's own tolerances. (The optimal x itself is ill-determined: cond(H) ~ 5e10.)"""
     _, qp = mode_qps["fl_br_swing"]
     f_ref = qp.objective(make_solver("daqp").solve(qp).x)

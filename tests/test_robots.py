@@ -163,6 +163,7 @@ def test_the_robot_is_a_config_key_and_stays_out_of_dogbot_run_ids():
     assert other.digest() != base.digest()
     d = base.to_dict()
     del d["robot"]
+    d["controller"]["solver_settings"] = "default"  # closed_loop as ids spell it (its name before 0.4)
     import hashlib
     import json
 

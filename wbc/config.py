@@ -30,9 +30,11 @@ class ControllerConfig:
 
     solver: str = "daqp"
     """The QP backend (``waiter solvers`` lists those usable here); daqp is the fastest and the default."""
-    solver_settings: str = "default"
-    """A named profile of every backend's tolerances (``wbc.solvers.settings``): default |
-    high_accuracy | low_accuracy | backend; the same profile for every solver keeps a comparison fair."""
+    solver_settings: str = "closed_loop"
+    """A named profile of every backend's tolerances (``wbc.solvers.settings``): closed_loop (1e-7,
+    the project's) | default (each solver's own) | low_accuracy (1e-3) | mid_accuracy (1e-6) |
+    high_accuracy (1e-9), the last four as qpbenchmark names them; the same profile for every solver
+    keeps a comparison fair."""
     custom: str = ""
     """``package.module:factory`` of a controller of one's own (``factory(robot, config)`` returns an
     object with ``reset(estimate)`` and ``step(estimate, refs, contact)``); empty: the whole-body QP."""
@@ -132,8 +134,12 @@ class ControllerConfig:
         validate_cone(self.cone, self.cone_edges)
         if self.cone != "exact" and self.cone_edges > MAX_CONE_EDGES:
             raise ParameterError("controller.cone_edges", self.cone_edges, f"an integer k in [3, {MAX_CONE_EDGES}] (or cone = 'exact')")
-        from .solvers.settings import PROFILES
+        from .solvers.settings import PROFILES, RENAMED
 
+        if self.solver_settings not in PROFILES and self.solver_settings in RENAMED:
+            raise ParameterError("controller.solver_settings", self.solver_settings,
+                                 f"one of {', '.join(PROFILES)} (the profile of before version 0.4 named "
+                                 f"{self.solver_settings!r} is {RENAMED[self.solver_settings]!r} now)")
         for key, allowed in (("object_task", OBJECT_TASKS), ("codegen", MODES), ("terms", TERMS), ("tick", TICKS),
                              ("on_failure", FAILURE_POLICIES), ("solver_settings", tuple(PROFILES))):
             if getattr(self, key) not in allowed:

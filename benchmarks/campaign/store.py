@@ -192,12 +192,16 @@ class CampaignStore:
     def save_config(self, spec: RunSpec) -> None:
         """Store the run's config as ``configs/<id>.json`` (lazily, when the run starts); a stored one
         whose content is not its id (edited, damaged) is named and written again."""
-        from ..config import config_digest
+        from ..config import config_digest, profile_names_today
 
         p = self.dir / "configs" / f"{spec.run_id}.json"
         if p.exists():
             try:
-                if config_digest(json.loads(p.read_text())) == spec.run_id:
+                stored = json.loads(p.read_text())
+                if config_digest(stored) == spec.run_id:
+                    return
+                if config_digest(profile_names_today(stored, spec.run_id)) == spec.run_id:  # written before 0.4: today's names
+                    write_json_atomic(p, spec.config)
                     return
             except (OSError, ValueError, TypeError, AttributeError):
                 pass

@@ -59,8 +59,8 @@ def qpbenchmark(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("qps", help="directory of exported QPs (a campaign's qps/ folder)")
     ap.add_argument("--out", default="", metavar="DIR", help="results directory (default: qpbench/ beside the QP directory)")
     ap.add_argument("--solvers", default="", help="comma-separated qpsolvers backends (default: all qpbenchmark finds)")
-    ap.add_argument("--settings", default="", help="only this qpbenchmark settings group (its report needs all three:"
-                    " default, high_accuracy, low_accuracy)")
+    ap.add_argument("--settings", default="", help="only this qpbenchmark settings group (its report needs all four:"
+                    " default, low_accuracy, mid_accuracy, high_accuracy; controller.solver_settings has the same four)")
 
 
 TOOLS = {

@@ -33,7 +33,7 @@ import numpy as np
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import stacked
-from .settings import profile
+from .settings import CLOSED_LOOP, profile
 
 from xalglib import xalglib as _xa  # noqa: E402  (the optional extra: a missing package removes this family)
 
@@ -95,7 +95,7 @@ def _call(name: str, *args) -> None:
 class AlglibAdapter(SolverAdapter):
     """One of :data:`ALGORITHMS`; ``settings`` is a profile of :mod:`wbc.solvers.settings`."""
 
-    def __init__(self, algorithm: str = "denseaul", settings: str = "default") -> None:
+    def __init__(self, algorithm: str = "denseaul", settings: str = CLOSED_LOOP) -> None:
         if algorithm not in ALGORITHMS:
             raise ValueError(f"ALGLIB QP algorithm {algorithm!r} is not one of {ALGORITHMS}")
         self.algorithm = algorithm

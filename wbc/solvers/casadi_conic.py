@@ -12,7 +12,7 @@ import numpy as np
 from ..quiet import quiet_c_stdout
 from .base import QPData, RawResult, SolverAdapter
 from .rows import clip_infinite, stacked
-from .settings import backend_options
+from .settings import CLOSED_LOOP, backend_options
 
 PLUGIN_OPTIONS = {
     # options beside the settings profile: quiet, dense, OSQP's polishing
@@ -36,7 +36,7 @@ CLIPPED = {"qpoases", "daqp", "qrqp"}  # take infinity as 1e20 / 1e30, not inf
 INFINITY = 1e20
 
 
-def conic_options(plugin: str, settings: str = "default") -> dict:
+def conic_options(plugin: str, settings: str = CLOSED_LOOP) -> dict:
     """The options of CasADi's conic ``plugin`` for settings profile ``settings``: the profile's
     tolerances (in a dictionary under the plugin's name where the plugin takes its backend's own
     options), quiet, and no exception on failure (the status is read instead)."""
@@ -53,7 +53,7 @@ def conic_options(plugin: str, settings: str = "default") -> dict:
 class CasadiConicAdapter(SolverAdapter):
     """Stacks [A_eq; A_in] with lba/uba; bounds go in lbx/ubx."""
 
-    def __init__(self, plugin: str, settings: str = "default") -> None:
+    def __init__(self, plugin: str, settings: str = CLOSED_LOOP) -> None:
         self.name = f"casadi:{plugin}"
         self.plugin = plugin
         self.supports_warm_start = plugin in WARM_STARTED

@@ -8,7 +8,7 @@ import scipy.sparse as sp
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import equalities_first, fixed_as_equalities, one_sided
-from .settings import backend_options
+from .settings import CLOSED_LOOP, backend_options
 
 
 class ClarabelAdapter(SolverAdapter):
@@ -21,7 +21,7 @@ class ClarabelAdapter(SolverAdapter):
     name = "clarabel"
     supports_soc = True
 
-    def __init__(self, settings: str = "default") -> None:
+    def __init__(self, settings: str = CLOSED_LOOP) -> None:
         self.settings = clarabel.DefaultSettings()
         self.settings.verbose = False
         for key, value in backend_options("clarabel", settings).items():

@@ -13,7 +13,7 @@ import numpy as np
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import clip_infinite
-from .settings import backend_options
+from .settings import CLOSED_LOOP, backend_options
 
 DAQP_INF = 1e30
 EQUALITY = 5
@@ -22,7 +22,7 @@ EQUALITY = 5
 class DaqpAdapter(SolverAdapter):
     name = "daqp"
 
-    def __init__(self, settings: str = "default") -> None:
+    def __init__(self, settings: str = CLOSED_LOOP) -> None:
         self._shape = None
         self.options = backend_options("daqp", settings)
 

@@ -8,7 +8,7 @@ import scipy.sparse as sp
 
 from .base import QPData, RawResult, SolverAdapter
 from .rows import equalities_first, fixed_as_equalities, one_sided
-from .settings import backend_options
+from .settings import CLOSED_LOOP, backend_options
 
 # Backends whose qpsolvers interface uses the initial guess.
 WARM_STARTED = {"osqp", "proxqp", "piqp", "highs", "qpalm", "gurobi", "mosek", "scs"}
@@ -32,7 +32,7 @@ def to_qpsolvers_problem(qp: QPData) -> qpsolvers.Problem:
 class QpsolversAdapter(SolverAdapter):
     """The QP through :func:`qpsolvers.solve_problem` with the backend's name."""
 
-    def __init__(self, backend: str, settings: str = "default") -> None:
+    def __init__(self, backend: str, settings: str = CLOSED_LOOP) -> None:
         self.name = backend
         self.backend = backend
         self.supports_warm_start = backend in WARM_STARTED

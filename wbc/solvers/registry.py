@@ -22,6 +22,7 @@ from robots.errors import UnknownNameError, WaiterError
 
 from ..quiet import quiet_c_stdout
 from .base import QPData, SolverAdapter
+from .settings import CLOSED_LOOP
 
 FAMILIES: dict[str, tuple[str, str]] = {
     # family: (adapter module, adapter class)
@@ -51,7 +52,7 @@ def _load(family: str):
 @lru_cache(maxsize=1)
 def candidates() -> dict[str, Callable[..., SolverAdapter]]:
     """Every solver name whose adapter family imports here, with a factory for its adapter
-    (``factory(settings="default")``, a profile of :mod:`wbc.solvers.settings`)."""
+    (``factory(settings=CLOSED_LOOP)``, a profile of :mod:`wbc.solvers.settings`)."""
     out: dict[str, Callable[[], SolverAdapter]] = {}
     for family in OWN_API:
         cls = _load(family)
@@ -63,7 +64,7 @@ def candidates() -> dict[str, Callable[..., SolverAdapter]]:
 
         for name in sorted(qpsolvers.available_solvers):
             if name not in OWN_API:
-                out[name] = (lambda settings="default", n=name: qps(n, settings))
+                out[name] = (lambda settings=CLOSED_LOOP, n=name: qps(n, settings))
     conic = _load("casadi")
     if conic is not None:
         import casadi as ca
@@ -72,13 +73,13 @@ def candidates() -> dict[str, Callable[..., SolverAdapter]]:
 
         for plugin in CANDIDATES:
             if ca.has_conic(plugin):
-                out[f"casadi:{plugin}"] = (lambda settings="default", p=plugin: conic(p, settings))
+                out[f"casadi:{plugin}"] = (lambda settings=CLOSED_LOOP, p=plugin: conic(p, settings))
     alglib = _load("alglib")
     if alglib is not None:
         from .alglib_qp import ALGORITHMS
 
         for algorithm in ALGORITHMS:
-            out[f"alglib:{algorithm}"] = (lambda settings="default", a=algorithm: alglib(a, settings))
+            out[f"alglib:{algorithm}"] = (lambda settings=CLOSED_LOOP, a=algorithm: alglib(a, settings))
     return out
 
 
@@ -137,7 +138,7 @@ def require_solver(name: str, *, soc: bool = False, key: str = "controller.solve
         )
 
 
-def make_solver(name: str, *, soc: bool = False, settings: str = "default") -> SolverAdapter:
+def make_solver(name: str, *, soc: bool = False, settings: str = CLOSED_LOOP) -> SolverAdapter:
     """The adapter for ``name`` with settings profile ``settings``; a clear error if unknown,
     unusable, or without SOC when needed."""
     require_solver(name, soc=soc)

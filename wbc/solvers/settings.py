@@ -6,15 +6,24 @@ spells it in each backend's own option names. A backend with relative tolerances
 target for them (these QPs mix forces of hundreds of newtons with accelerations of a few m/s^2: a
 purely absolute 1e-7 stalls ADMM solvers for thousands of iterations):
 
-============  ==============================================================================
-profile       targets
-============  ==============================================================================
-default       primal feasibility, dual feasibility and duality gap 1e-7 (what the closed loop
-              needs: the controller's own acceptance check is ``controller.residual_tol``)
-high_accuracy 1e-9 for all three
-low_accuracy  1e-4 for all three
-backend       each backend's own default tolerances (only the safety caps below are set)
-============  ==============================================================================
+=============  ==============================================================================
+profile        targets
+=============  ==============================================================================
+closed_loop    primal feasibility, dual feasibility and duality gap 1e-7: the project's profile
+               and ``controller.solver_settings``'s default (what the closed loop needs: the
+               controller's own acceptance check is ``controller.residual_tol``)
+default        each backend's own default tolerances (only the safety caps below are set)
+low_accuracy   1e-3 for all three
+mid_accuracy   1e-6 for all three
+high_accuracy  1e-9 for all three
+=============  ==============================================================================
+
+``default``, ``low_accuracy``, ``mid_accuracy`` and ``high_accuracy`` are qpbenchmark's settings,
+with its names, meanings and tolerances, so that a table of this project and one of qpbenchmark
+(``waiter qpbenchmark``) mean the same by a name. One difference: where qpbenchmark leaves a
+backend's relative tolerances at 0, a profile here gives them its target too (the reason above).
+Before version 0.4 the names meant other things (:data:`RENAMED`); stored configs that use them
+are read under today's names (``benchmarks.config``), and run ids do not change.
 
 Every profile caps the work of one solve (``max_iter`` iterations, ``time_limit_s`` seconds) so
 that an infeasible QP fails in bounded time instead of stalling the loop; these caps are safety
@@ -48,11 +57,18 @@ class Profile:
 
 
 PROFILES: dict[str, Profile] = {
-    "default": Profile(1e-7, 1e-7, 1e-7),
+    "closed_loop": Profile(1e-7, 1e-7, 1e-7),
+    "default": Profile(None, None, None),
+    "low_accuracy": Profile(1e-3, 1e-3, 1e-3),
+    "mid_accuracy": Profile(1e-6, 1e-6, 1e-6),
     "high_accuracy": Profile(1e-9, 1e-9, 1e-9),
-    "low_accuracy": Profile(1e-4, 1e-4, 1e-4),
-    "backend": Profile(None, None, None),
 }
+CLOSED_LOOP = "closed_loop"
+"""The project's profile: every solver's default settings argument and ``controller.solver_settings``'s default."""
+RENAMED: dict[str, str | None] = {"default": "closed_loop", "backend": "default", "low_accuracy": None,
+                                  "high_accuracy": "high_accuracy"}
+"""The profile names before version 0.4 and today's name of the same targets (None: no profile has
+them now; the old ``low_accuracy`` was 1e-4, between today's ``low_accuracy`` and ``mid_accuracy``)."""
 
 # backend: {target: option name}; "rel" names the backend's relative tolerances, given the primal target. Targets: primal, dual, gap, max_iter, time_limit_s.
 OPTION_NAMES: dict[str, dict[str, str | tuple[str, ...]]] = {
