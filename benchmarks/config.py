@@ -60,14 +60,32 @@ had before version 0.4 (``wbc.solvers.settings.RENAMED``), so that a stored run 
 profile whose old name meant other targets gets a name no earlier run has."""
 
 
-def config_digest(values: dict[str, dict[str, Any]], profile_names: dict[str, str] = DIGEST_PROFILE_NAMES) -> str:
+def _daqp_compiled(ctrl: dict) -> bool:
+    """DAQP with compiled functions: where ``controller.tick = "auto"`` meant the fused tick before
+    version 0.4 and means the structured tick since."""
+    return ctrl.get("solver") == "daqp" and ctrl.get("codegen") != "vm"
+
+
+def _controller_as_in_id(ctrl: dict) -> dict:
+    """``[controller]`` as a run's id spells it: a value whose meaning is that of before version 0.4
+    in that version's spelling (so a stored run keeps its id), a value that means something no
+    earlier run did in a spelling no earlier run had."""
+    out = dict(ctrl)
+    if out.get("solver_settings") in DIGEST_PROFILE_NAMES:
+        out["solver_settings"] = DIGEST_PROFILE_NAMES[out["solver_settings"]]
+    if _daqp_compiled(out) and out.get("tick") in ("fused", "auto"):
+        out["tick"] = {"fused": "auto", "auto": "auto@structured"}[out["tick"]]
+    return out
+
+
+def config_digest(values: dict[str, dict[str, Any]], as_written: bool = False) -> str:
     """The run id of a config's nested values (:meth:`Config.digest`; also of a stored run config as
-    it is on disk, to tell an edited ``configs/<id>.json`` from its id); ``profile_names`` spells the
-    settings profile as the id does (empty: as written, the id of a config written before 0.4)."""
+    it is on disk, to tell an edited ``configs/<id>.json`` from its id). ``as_written``: the values
+    as they are, without :func:`_controller_as_in_id` (the id that code before 0.4 gave them)."""
     d = dict(values)
     ctrl = d.get("controller")
-    if isinstance(ctrl, dict) and ctrl.get("solver_settings") in profile_names:
-        d["controller"] = {**ctrl, "solver_settings": profile_names[ctrl["solver_settings"]]}
+    if isinstance(ctrl, dict) and not as_written:
+        d["controller"] = _controller_as_in_id(ctrl)
     for sec in DIGEST_OMITS_AT_DEFAULT:
         if sec in d and d[sec] == dataclasses.asdict(Config.__dataclass_fields__[sec].default_factory()):
             del d[sec]
@@ -196,14 +214,14 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
-        targets = None
+        summary = None
         if isinstance(data, dict) and isinstance(data.get("config"), dict):  # a run summary
-            targets = (data.get("controller") or {}).get("solver_targets")
+            summary = data.get("controller") if isinstance(data.get("controller"), dict) else {}
             data = data["config"]
         if not isinstance(data, dict):
             raise ConfigError(f"config file {str(p)!r}: expected a JSON object of sections")
         run_id = p.stem if p.parent.name == "configs" and RUN_ID.fullmatch(p.stem) else None
-        data = profile_names_today(data, run_id, targets, str(p))
+        data = stored_config_today(data, run_id, summary, str(p))
         if run_id and config_digest(data) != run_id:
             raise ConfigError(f"config file {str(p)!r}: its content is run {config_digest(data)}, not the run {p.stem} its name says "
                               "(edited after its campaign stored it); copy it under another name to run the edited config")
@@ -217,29 +235,40 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
 
 
-def profile_names_today(data: dict, run_id: str | None = None, targets: dict | None = None, origin: str = "config") -> dict:
-    """``data`` with a ``controller.solver_settings`` written before version 0.4 under today's name
-    (``wbc.solvers.settings.RENAMED``). A name that is no profile now is old; ``default`` and
-    ``low_accuracy`` are old when the run's id (``configs/<id>.json``) or the targets a run summary
-    recorded say so; otherwise a name is today's."""
+def stored_config_today(data: dict, run_id: str | None = None, summary: dict | None = None, origin: str = "config") -> dict:
+    """``data`` written before version 0.4 in today's values of the same meaning: the settings
+    profile under today's name (``wbc.solvers.settings.RENAMED``) and, with DAQP compiled,
+    ``controller.tick = "auto"`` (the fused tick then) as ``"fused"``. A profile name that is no
+    profile now is old; otherwise the run's id (``configs/<id>.json``: the id of the values as
+    written, not of today's reading) or what a run summary recorded (``summary``: its ``controller``,
+    the profile's targets and the tick that ran) tells; without either the values are today's."""
     from wbc.solvers.settings import PROFILES, RENAMED
 
     ctrl = data.get("controller")
-    name = ctrl.get("solver_settings") if isinstance(ctrl, dict) else None
-    if not isinstance(name, str) or name not in RENAMED:
+    if not isinstance(ctrl, dict):
         return data
-    if name in PROFILES:
-        if run_id is not None:
-            old = config_digest(data) != run_id and config_digest(data, profile_names={}) == run_id
-        else:
-            old = targets is not None and targets != PROFILES[name].describe()
-        if not old:
-            return data
-    new = RENAMED[name]
-    if new is None:
-        raise ConfigError(f"{origin}: controller.solver_settings = {name!r} is a profile of before version 0.4 (1e-4 targets) that no "
-                          f"profile has now; allowed: {', '.join(PROFILES)} (low_accuracy is 1e-3, mid_accuracy 1e-6)")
-    return {**data, "controller": {**ctrl, "solver_settings": new}}
+    name = ctrl.get("solver_settings")
+    if isinstance(name, str) and name in RENAMED and name not in PROFILES:
+        old = True
+    elif run_id is not None:
+        old = config_digest(data) != run_id and config_digest(data, as_written=True) == run_id
+    elif summary is not None:
+        targets = summary.get("solver_targets")
+        old = (isinstance(name, str) and name in PROFILES and targets is not None and targets != PROFILES[name].describe()) \
+            or (ctrl.get("tick") == "auto" and summary.get("tick") == "fused")
+    else:
+        old = False
+    if not old:
+        return data
+    new = dict(ctrl)
+    if isinstance(name, str) and name in RENAMED:
+        if RENAMED[name] is None:
+            raise ConfigError(f"{origin}: controller.solver_settings = {name!r} is a profile of before version 0.4 (1e-4 targets) that "
+                              f"no profile has now; allowed: {', '.join(PROFILES)} (low_accuracy is 1e-3, mid_accuracy 1e-6)")
+        new["solver_settings"] = RENAMED[name]
+    if new.get("tick") == "auto" and (summary.get("tick") == "fused" if summary is not None else _daqp_compiled(new)):
+        new["tick"] = "fused"
+    return {**data, "controller": new}
 
 
 def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Config:

@@ -1,5 +1,5 @@
-"""The fused tick (QP data -> DAQP -> torques in one compiled call) against the staged path, its
-failure policy, and the compile cache."""
+"""The fused tick (QP data -> DAQP -> torques in one compiled call) and the structured tick against
+the staged path, their failure policy, and the compile cache."""
 
 import numpy as np
 import pytest
@@ -57,12 +57,13 @@ def _apply(ctrl, est, row):
     return ctrl.step(est, refs, contact)
 
 
-def test_fused_equals_staged_on_course_states(course_states):
+@pytest.mark.parametrize("tick", ["fused", "structured"])
+def test_fused_and_structured_equal_staged_on_course_states(course_states, tick):
     """Same QP data (to rounding), the same solution within DAQP's tolerance, the same torques,
     forces and observer state on states of every contact mode of the course."""
-    fused, est_f = _controller("fused")
+    fused, est_f = _controller(tick)
     staged, est_s = _controller("staged")
-    assert fused.fused and not staged.fused
+    assert fused.describe()["tick"] == tick and staged.describe()["tick"] == "staged"
     for row in course_states:
         a, b = _apply(fused, est_f, row), _apply(staged, est_s, row)
         assert a.success and b.success
@@ -85,12 +86,14 @@ def test_a_second_build_hits_the_compile_cache():
 
 
 @pytest.mark.slow
-def test_the_fallback_gets_the_fused_calls_qp_when_daqp_fails():
+@pytest.mark.parametrize("tick", ["fused", "structured"])
+def test_the_fallback_gets_the_ticks_qp_when_daqp_fails(tick):
     """With no regularisation on v_dot the Hessian is singular in the stance legs' accelerations:
-    DAQP (inside the fused call) rejects every QP, and Clarabel solves the same QP data, which the
-    failed call has written; the run goes on with Clarabel's solutions, each counted as a fallback."""
-    s = stand(["controller.codegen=jit", "controller.tick=fused", "controller.w_acc=0.0"], duration=0.3)
-    assert s["controller"]["tick"] == "fused"
+    DAQP (inside the fused call; the structured tick's factorisation) rejects every QP, and Clarabel
+    solves the same QP data, which the tick has written; the run goes on with Clarabel's solutions,
+    each counted as a fallback."""
+    s = stand(["controller.codegen=jit", f"controller.tick={tick}", "controller.w_acc=0.0"], duration=0.3)
+    assert s["controller"]["tick"] == tick
     n = len(s.log["t"])
     assert s["fallback_solves"] == n and s["qp_failures"] == 0
     assert s["success"] and s["slip_max_m"] < 1e-3
@@ -112,12 +115,13 @@ def test_a_staged_tick_applies_the_fallbacks_solution():
     assert s["success"] and s["slip_max_m"] < 1e-3
 
 
-def test_a_qp_nothing_can_solve_holds_the_torques_and_counts():
-    """Infeasible bounds (a stance foot's maximum normal force below its minimum): the fused DAQP
-    fails, the fallback fails on the same data, the last torques are held and both counts go up."""
+@pytest.mark.parametrize("tick", ["fused", "structured"])
+def test_a_qp_nothing_can_solve_holds_the_torques_and_counts(tick):
+    """Infeasible bounds (a stance foot's maximum normal force below its minimum): DAQP fails in the
+    tick, the fallback fails on the same data, the last torques are held and both counts go up."""
     from helpers import controller_at_start
 
-    ctrl, est, refs = controller_at_start(ControllerConfig(tick="fused", codegen="jit"))
+    ctrl, est, refs = controller_at_start(ControllerConfig(tick=tick, codegen="jit"))
     ok = ctrl.step(est, refs, ctrl.contact_state())
     assert ok.success
     tau = ok.tau.copy()

@@ -163,11 +163,9 @@ def test_the_robot_is_a_config_key_and_stays_out_of_dogbot_run_ids():
     assert other.digest() != base.digest()
     d = base.to_dict()
     del d["robot"]
-    d["controller"]["solver_settings"] = "default"  # closed_loop as ids spell it (its name before 0.4)
-    import hashlib
-    import json
+    from benchmarks.config import config_digest
 
-    assert base.digest() == hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
+    assert base.digest() == config_digest(d)  # the default robot is not part of the id
 
 
 def test_course_rule_and_up_front_refusal():

@@ -184,6 +184,28 @@ def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = Tr
     return ext, time.perf_counter() - t0, cached
 
 
+def compile_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -> tuple[Path, float, bool]:
+    """Compile the C file ``src`` (one of this package's own) to a cached, verified shared library;
+    return (library path, seconds, was_cached). Raises :class:`CompileError` like
+    :func:`compile_cached`."""
+    cc = c_compiler()
+    if cc is None:
+        raise CompileError(f"no C compiler found for {src.name} (set $CC)")
+    t0 = time.perf_counter()
+    code = src.read_bytes() + b"".join(Path(a).read_bytes() for a in link if Path(a).is_file())  # and the archives it links
+    key = hashlib.sha256(code + " ".join((*CFLAGS, *link)).encode() + cc.encode()).hexdigest()[:20]
+    lib = cache_dir() / f"{src.stem}_{key}.so"
+    cached = _verified(lib)
+    if not cached:
+        if notice:
+            print(f"legged-waiter: compiling {src.name} into {lib.parent} (once)", file=sys.stderr, flush=True)
+        try:
+            _install(cc, src, lib, link)
+        except OSError as exc:
+            raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
+    return lib, time.perf_counter() - t0, cached
+
+
 class BufferedFunction:
     """A CasADi function evaluated in place: write ``inputs[i]``, call, read ``outputs[i]``.
 
@@ -262,3 +284,7 @@ class BufferedFunction:
 
     def output(self, name: str) -> np.ndarray:
         return self.outputs[self.names_out.index(name)]
+
+    def output_buffer(self, name: str) -> np.ndarray:
+        """The flat (column-major) buffer of output ``name``, for C code that reads it in place."""
+        return self._out_buffers[self.names_out.index(name)]

@@ -13,7 +13,7 @@ from .robot_terms import TERMS
 from .tasks.object_task import OBJECT_TASKS
 
 FAILURE_POLICIES = ("hold", "fallback", "apply")
-TICKS = ("auto", "fused", "staged")
+TICKS = ("auto", "fused", "staged", "structured")
 MAX_CONE_EDGES = 64
 """More edges than this buy nothing over the exact cone and make the QP unreasonably large."""
 
@@ -66,7 +66,10 @@ class ControllerConfig:
     tick: str = "auto"
     """``fused``: the QP data, DAQP (CasADi's daqp conic) and the torques are one compiled call;
     ``staged``: the compiled QP function, then the solver's adapter, then the torques;
-    ``auto``: fused for ``solver = "daqp"`` with compiled functions, staged otherwise."""
+    ``structured``: the compiled QP function, then DAQP on the QP's least-distance form built with the
+    Hessian's block structure (``wbc.solvers.structured_daqp``: same QP and solver, about half the
+    solve's time; needs a C compiler), then the torques;
+    ``auto``: structured for ``solver = "daqp"`` with compiled functions, staged otherwise."""
     on_failure: str = "fallback"
     """``hold``: keep the last torques when a solve fails; ``fallback``: first re-solve the same QP
     with each of ``fallback_solvers`` in turn, then hold; ``apply``: apply the point the failed solve
@@ -172,8 +175,8 @@ class ControllerConfig:
             require_solver(name, soc=exact, key="controller.fallback_solvers")
         if self.custom and ":" not in self.custom:
             raise ParameterError("controller.custom", self.custom, "'package.module:factory' (or empty for the whole-body QP)")
-        if self.tick == "fused" and self.solver != "daqp":
-            raise WaiterError(f"controller.tick = 'fused' embeds DAQP in the compiled tick; controller.solver = {self.solver!r}"
+        if self.tick in ("fused", "structured") and self.solver != "daqp":
+            raise WaiterError(f"controller.tick = {self.tick!r} solves with DAQP; controller.solver = {self.solver!r}"
                               " needs controller.tick = 'staged' (or 'auto')")
 
     @property

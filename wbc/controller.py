@@ -1,11 +1,15 @@
 """The whole-body controller: robot terms -> QP data (CasADi) -> solver -> joint torques, per tick.
 
-Two ways through a tick, the same QP and the same torques:
+Three ways through a tick, the same QP and the same torques:
 
-- ``fused`` (``controller.tick``; the default for DAQP with compiled functions): one compiled call
-  evaluates the QP data, solves them with DAQP inside the same CasADi graph (its daqp conic) and
-  returns the torques, the QP's forces, the observer's next state and the solution's constraint
-  violation;
+- ``structured`` (``controller.tick``; the default for DAQP with compiled functions): the compiled
+  QP function, then DAQP on the QP's least-distance form built with the Hessian's block structure
+  (:mod:`wbc.solvers.structured_daqp`, C over the QP function's buffers), then the compiled torques,
+  forces and observer update at the solution; about half the solve time of DAQP's own set-up, the
+  same solution to DAQP's tolerance;
+- ``fused``: one compiled call evaluates the QP data, solves them with DAQP inside the same CasADi
+  graph (its daqp conic, DAQP's own dense set-up) and returns the torques, the QP's forces, the
+  observer's next state and the solution's constraint violation;
 - ``staged``: the compiled (or VM) QP function, then the solver's adapter
   (:mod:`wbc.solvers`), then the torques in NumPy.
 
@@ -37,7 +41,8 @@ from .references import CONTACTS, N_FEET, REFERENCES, ContactState, References
 from .robot_terms import TermVector, make_robot_terms
 from .solvers import QPData, Solution, SolverAdapter, make_solver
 from .solvers.casadi_conic import conic_options
-from .solvers.settings import profile
+from .solvers.settings import backend_options, profile
+from .solvers.structured_daqp import StructuredDaqp
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
@@ -138,7 +143,9 @@ class WholeBodyController:
         builder.add_linear_map("ground_forces", ca.vec(sym.F_gr))
         self.builder, self.symbols = builder, sym
         mode = resolve_mode(cfg.codegen)
-        self.fused = cfg.tick == "fused" or (cfg.tick == "auto" and cfg.solver == "daqp" and mode == "jit")
+        auto_daqp = cfg.tick == "auto" and cfg.solver == "daqp" and mode == "jit"
+        self.fused = cfg.tick == "fused"
+        self.structured: StructuredDaqp | None = None
         p = np.zeros(builder.n_params)
         self.post_function = builder.post_function(self._post_outputs)
         if self.fused:
@@ -148,6 +155,13 @@ class WholeBodyController:
             self.function = builder.qp_function()
             self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p])
         self._x = np.zeros(self.layout.size)
+        if cfg.tick == "structured" or auto_daqp:
+            opts = backend_options("daqp", cfg.solver_settings)
+            self._x_new = np.zeros(self.layout.size)
+            self.structured = StructuredDaqp(
+                builder.hessian_sparsity(), self.compiled.output_buffer("lba").size,
+                {k: self.compiled.output_buffer(k) for k in ("H", "g", "A", "lba", "uba", "lbz", "ubz")}, self._x_new,
+                opts.get("primal_tol"), opts.get("iter_limit", profile(cfg.solver_settings).max_iter))
         self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x], background=True)
         self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
@@ -247,6 +261,19 @@ class WholeBodyController:
                 status = "optimal"
             else:
                 ok, status = self._fallback(Solution(None, "daqp failed in the fused tick", False, 0.0, solver="daqp"))
+        elif self.structured is not None:
+            self.compiled()
+            ok = self.structured() == 0 and self._within_tolerance(self.structured.violation)
+            if ok:
+                self._x[:] = self._x_new
+                self._have_x = True
+                self._apply_solution()
+                status = "optimal"
+            else:
+                ok, status = self._fallback(Solution(None, f"daqp failed in the structured tick (exit {self.structured.exitflag})",
+                                                     False, 0.0, solver="daqp"))
+                if not ok:
+                    self._advance_observer()
         else:
             self.compiled()
             sol = self.last_solution = self.solver.solve(self.qp, self._x if self._have_x else None)
@@ -319,7 +346,7 @@ class WholeBodyController:
             "name": self.name, "solver": self.config.solver, "solver_settings": self.config.solver_settings,
             "solver_targets": profile(self.config.solver_settings).describe(),
             "solver_options": self.solver.describe() if hasattr(self.solver, "describe") else {},
-            "tick": "fused" if self.fused else "staged",
+            "tick": "fused" if self.fused else "structured" if self.structured is not None else "staged",
             "codegen": self.compiled.mode, "compile_s": self.compiled.compile_time_s, "variables": self.layout.size,
             "rows": int(self.qp.b_eq.size + self.qp.l_in.size), "fallback_solves": self.fallbacks, "qp_failures": self.failures,
             "gain_scale": {"mass": self.gain_scale.mass, "inertia": self.gain_scale.inertia},

@@ -192,6 +192,10 @@ class QPBuilder:
             return ca.SX(0, nz), ca.SX(0, 1)
         return ca.jacobian(e, z), ca.substitute(e, z, ca.DM.zeros(nz))
 
+    def hessian_sparsity(self) -> ca.Sparsity:
+        """The structural nonzeros of H (its blocks: :func:`wbc.solvers.structured_daqp.hessian_blocks`)."""
+        return self._hessian_and_gradient()[0].sparsity()
+
     def _hessian_and_gradient(self) -> tuple[ca.SX, ca.SX]:
         """H = sum_i R_i' W_i R_i and g = sum_i R_i' W_i c_i for the residuals r_i = R_i z + c_i: the
         upper triangle is formed and mirrored (the graph holds each product once)."""

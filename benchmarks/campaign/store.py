@@ -192,7 +192,7 @@ class CampaignStore:
     def save_config(self, spec: RunSpec) -> None:
         """Store the run's config as ``configs/<id>.json`` (lazily, when the run starts); a stored one
         whose content is not its id (edited, damaged) is named and written again."""
-        from ..config import config_digest, profile_names_today
+        from ..config import config_digest, stored_config_today
 
         p = self.dir / "configs" / f"{spec.run_id}.json"
         if p.exists():
@@ -200,7 +200,7 @@ class CampaignStore:
                 stored = json.loads(p.read_text())
                 if config_digest(stored) == spec.run_id:
                     return
-                if config_digest(profile_names_today(stored, spec.run_id)) == spec.run_id:  # written before 0.4: today's names
+                if config_digest(stored_config_today(stored, spec.run_id)) == spec.run_id:  # written before 0.4: today's values
                     write_json_atomic(p, spec.config)
                     return
             except (OSError, ValueError, TypeError, AttributeError):

@@ -31,7 +31,7 @@ def latency(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per configuration and scene")
     ap.add_argument("--codegen", default="jit", help="comma-separated evaluation modes: jit, vm")
     ap.add_argument("--terms", default="symbolic", help="comma-separated robot-term backends: numeric, symbolic")
-    ap.add_argument("--tick", default="auto", help="comma-separated ticks: auto, fused, staged")
+    ap.add_argument("--tick", default="auto", help="comma-separated ticks: auto, fused, structured, staged")
     ap.add_argument("--repeat", type=int, default=1, help="interleaved repetitions of every row, pooled")
     ap.add_argument("--fresh-cache", action="store_true", help="compile into an empty cache (first-start compile times)")
     _set(ap)

@@ -1,18 +1,19 @@
 """Controller tick latency per solver and stage, with the solver's own time on the same QPs.
 
     waiter latency [--solvers daqp,proxqp,...] [--seconds 2] [--scenes stand,walk]
-                   [--terms numeric,symbolic] [--codegen jit,vm] [--tick fused,staged]
+                   [--terms numeric,symbolic] [--codegen jit,vm] [--tick fused,structured,staged]
                    [--repeat N] [--fresh-cache] [--replay SECONDS] [--out FILE]
 
 For every solver, robot-terms backend (``controller.terms``), evaluation mode (``controller.codegen``)
-and tick (``controller.tick``: the fused compiled call, or staged) it runs the closed loop for the
+and tick (``controller.tick``: the fused compiled call, structured, or staged) it runs the closed loop for the
 given simulated time per scene, side by side in one process, and reports median / p99 / max of each
 stage: ``estimate`` (state reading and robot terms), ``plan``, ``control`` (the controller's step),
 ``solve`` (its solve stage: the whole compiled call in the fused tick) and the whole ``tick`` (from
 reading the state to writing the actuator command). "raw" is the solver's own time on the same
 QPs: what the backend reports for its solve (DAQP: its setup and solve time, measured in C); in the
-fused tick, where DAQP runs inside the compiled call, each tick's QP is re-solved by DAQP's own
-Python API after the tick (outside its timing) for that number. tick / raw is the toolkit's overhead
+fused and the structured ticks, where DAQP runs inside the tick's C code, each tick's QP is
+re-solved by DAQP's own Python API after the tick (outside its timing) for that number: raw is then
+what DAQP alone takes on the QP, the reference both ticks are compared with. tick / raw is the toolkit's overhead
 factor. "compile" is the time to build the compiled functions at start (with ``--fresh-cache`` an
 empty compile cache, i.e. a first start). With ``--repeat N`` every row runs N times, the rows
 interleaved (this machine's speed drifts over minutes; interleaving spreads the drift over all
@@ -139,7 +140,7 @@ def main(argv: list[str] | None = None, prog: str = "waiter latency") -> int:
     print("stage times in microseconds: median / p99 / max", file=sys.stderr)
     combos = [(scene, solver, terms, codegen, tick) for scene in args.scenes.split(",") for solver in solvers
               for terms in args.terms.split(",") for codegen in args.codegen.split(",") for tick in args.tick.split(",")
-              if not (tick == "fused" and solver != "daqp")]
+              if not (tick in ("fused", "structured") and solver != "daqp")]
     runs: dict[tuple, list[dict]] = {c: [] for c in combos}
     for rep in range(args.repeat):  # interleaved, so a drift of the machine's speed hits every row alike
         for c in combos:

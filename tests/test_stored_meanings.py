@@ -1,5 +1,7 @@
-"""The solver settings profiles: qpbenchmark's names and tolerances, the project's 1e-7 profile as
-the default, and configs stored before the renaming read under today's names with their run ids."""
+"""Values whose meaning changed in version 0.4, and stored configs of earlier versions: the solver
+settings profiles (qpbenchmark's names and tolerances, the project's 1e-7 profile as the default)
+and ``controller.tick = "auto"`` (the fused tick before, the structured tick now with DAQP
+compiled); a stored config is read as what it meant and keeps its run id."""
 
 import json
 
@@ -30,7 +32,7 @@ def test_a_config_stored_before_the_renaming_keeps_its_id_and_its_targets(tmp_pa
     loads as the profile of the same targets, and that config has the stored id."""
     today = load_config(None, ["scenario.name=stand", f"controller.solver_settings={new}"]).to_dict()
     stored = _old(today, old)
-    run_id = config_digest(stored, profile_names={})  # the id the old code gave it
+    run_id = config_digest(stored, as_written=True)  # the id the old code gave it
     (tmp_path / "configs").mkdir()
     path = tmp_path / "configs" / f"{run_id}.json"
     path.write_text(json.dumps(stored))
@@ -63,7 +65,7 @@ def test_a_run_summary_of_before_the_renaming_is_read_by_its_recorded_targets(tm
 def test_the_old_low_accuracy_has_no_counterpart_and_says_what_is_allowed(tmp_path):
     values = _old(load_config(None, ["scenario.name=stand"]).to_dict(), "low_accuracy")
     (tmp_path / "configs").mkdir()
-    path = tmp_path / "configs" / f"{config_digest(values, profile_names={})}.json"
+    path = tmp_path / "configs" / f"{config_digest(values, as_written=True)}.json"
     path.write_text(json.dumps(values))
     assert RENAMED["low_accuracy"] is None
     with pytest.raises(ConfigError, match="before version 0.4.*mid_accuracy"):
@@ -75,3 +77,34 @@ def test_an_old_or_unknown_profile_names_the_allowed_ones():
         load_config(None, ["controller.solver_settings=backend"])
     with pytest.raises(ValueError, match="closed_loop.*mid_accuracy"):
         load_config(None, ["controller.solver_settings=medium"])
+
+
+def test_auto_tick_of_before_0_4_is_read_as_the_fused_tick_with_its_id(tmp_path):
+    """A stored 0.3 config (tick auto: the fused tick then, with DAQP compiled) runs the fused tick
+    and keeps its id; today's auto (the structured tick) has an id no 0.3 run has."""
+    today = load_config(None, ["scenario.name=stand"])
+    stored = _old(today.to_dict(), "default")  # as 0.3 wrote the defaults: tick auto, profile default
+    assert stored["controller"]["tick"] == "auto"
+    run_id = config_digest(stored, as_written=True)
+    (tmp_path / "configs").mkdir()
+    path = tmp_path / "configs" / f"{run_id}.json"
+    path.write_text(json.dumps(stored))
+    cfg = load_config(path)
+    assert cfg.controller.tick == "fused" and cfg.digest() == run_id
+    assert today.digest() != run_id  # the structured tick: another run
+    fused_today = load_config(None, ["scenario.name=stand", "controller.tick=fused"])
+    assert fused_today.digest() == run_id  # the same run as 0.3's auto
+
+
+def test_a_summary_says_which_tick_ran(tmp_path):
+    values = load_config(None, ["scenario.name=stand"]).to_dict()
+    path = tmp_path / "summary.json"
+    for ran, expected in (("fused", "fused"), ("structured", "auto")):
+        path.write_text(json.dumps({"config": values, "controller": {"tick": ran, "solver_targets": PROFILES["closed_loop"].describe()}}))
+        assert load_config(path).controller.tick == expected
+
+
+def test_auto_with_another_solver_meant_and_means_the_staged_tick():
+    """Nothing changed for a non-DAQP solver: its id is that of before 0.4."""
+    values = load_config(None, ["scenario.name=stand", "controller.solver=osqp"]).to_dict()
+    assert config_digest(_old(values, "default"), as_written=True) == config_digest(values)
