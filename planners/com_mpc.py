@@ -184,10 +184,14 @@ class ComMPC:
         return C, V, A
 
     def stats(self) -> dict:
-        """Solve time per call (s: median, 95th percentile, max), calls, failures, the largest ZMP gap."""
-        ts = np.asarray(self.solve_times)
-        if ts.size == 0:
-            return {"mpc_calls": 0}
-        return {"mpc_calls": int(ts.size), "mpc_solve_median_s": float(np.median(ts)),
-                "mpc_solve_p95_s": float(np.percentile(ts, 95)), "mpc_solve_max_s": float(ts.max()),
-                "mpc_failures": self.failures, "mpc_zmp_gap_max_m": self.zmp_gap_max}
+        return mpc_stats(self.solve_times, self.failures, self.zmp_gap_max)
+
+
+def mpc_stats(solve_times: list[float], failures: int, zmp_gap_max: float) -> dict:
+    """Solve time per call (s: median, 95th percentile, max), calls, failures, the largest ZMP gap."""
+    ts = np.asarray(solve_times)
+    if ts.size == 0:
+        return {"mpc_calls": 0}
+    return {"mpc_calls": int(ts.size), "mpc_solve_median_s": float(np.median(ts)),
+            "mpc_solve_p95_s": float(np.percentile(ts, 95)), "mpc_solve_max_s": float(ts.max()),
+            "mpc_failures": failures, "mpc_zmp_gap_max_m": zmp_gap_max}

@@ -78,6 +78,11 @@ class PlannerConfig:
     """mpc: length of the horizon (s)."""
     mpc_ground_friction: float = 0.3
     """mpc: the ground friction coefficient of the plan's cone (the controller's default)."""
+    mpc_worker: bool = False
+    """mpc: solve the plan in a worker process beside the control loop (planners/mpc_worker.py): the
+    re-plan tick then sends the state and takes the plan made from the state one re-plan period
+    earlier, so that no tick waits for a solve; deterministic. ``false``: each plan is solved in the
+    tick that re-plans (about 1 ms there) and used at once."""
     ocp_knots: int = 80
     """ocp: grid intervals of the optimal-control problem (planners/ocp.py)."""
     ocp_duration: float = 0.0

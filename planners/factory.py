@@ -11,6 +11,7 @@ from wbc.gains import gain_scale
 
 from .base import Planner, StandPlanner
 from .com_mpc import ComMPC
+from .mpc_worker import ComMPCWorker
 from .config import PlannerConfig
 from .gait import TrotScheduler
 from .gait_limits import fit_gait
@@ -47,7 +48,9 @@ def make_planner(cfg: PlannerConfig, scene: Scene, dt: float, object_start: np.n
                       adapt=cfg.adapt_gait)
     gait = TrotScheduler(timing.stance_s, timing.swing_s, cfg.min_normal_force, cfg.normal_force_ramp_s, start_s=cfg.start_delay,
                          f_peak=PEAK_NORMAL_FORCE * gain_scale(scene.robot).mass)
-    mpc = ComMPC(scene.robot.mass, o.mass, cfg.mpc_options()) if cfg.com == "mpc" else None
+    mpc = None
+    if cfg.com == "mpc":
+        mpc = (ComMPCWorker if cfg.mpc_worker else ComMPC)(scene.robot.mass, o.mass, cfg.mpc_options())
     terrain = TerrainFootholds(HeightMap(course.blocks), cfg.foothold_margin, cfg.foothold_top_margin, cfg.foothold_reach) if cfg.footholds == "terrain" else None
     planner = WalkingPlanner(traj, gait, dt, step_height=cfg.step_height, com_drop=cfg.com_drop,
                              raibert_gain=cfg.raibert_gain, settle_s=SETTLE_S, com_mpc=mpc,

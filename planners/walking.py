@@ -10,6 +10,7 @@ from wbc.references import REFERENCES, TIME_ONLY, ContactState, References
 
 from .base import Planner
 from .com_mpc import ComMPC
+from .mpc_worker import ComMPCWorker
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
 from .swing import swing_trajectory
@@ -80,7 +81,9 @@ class WalkingPlanner(Planner):
         self.gait_timing = None
         """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
         self.mpc = com_mpc
-        self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the last MPC solve
+        self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the plan in force
+        self._replan_t: float | None = None  # the last re-plan tick
+        self._pending_t: float | None = None  # the state time of the request a worker is solving
         self._targets = np.zeros((4, 3))  # each foot's foothold of its last swing
         self.touchdown_errors: list[float] = []
         """Horizontal distance (m) from each landed foot to the foothold its swing aimed at."""
@@ -96,6 +99,8 @@ class WalkingPlanner(Planner):
         self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
         self.touchdown_errors.clear()
+        if isinstance(self.mpc, ComMPCWorker):
+            self.mpc.start()
         if self.terrain is not None:  # the foot frame's height above the ground it stands on
             self.foot_z0 = float(np.median(estimate.feet[:, 2] - self.terrain.map.height(estimate.feet[:, :2])))
         r = self.refs
@@ -168,7 +173,26 @@ class WalkingPlanner(Planner):
         return self.table[np.minimum(np.rint(ts / self.dt).astype(int), len(self.table) - 1)]
 
     def _solve_mpc(self, estimate: StateEstimate, contact: ContactState) -> None:
-        """Re-plan the CoM over the horizon from the measured CoM (the knots start now)."""
+        """Re-plan the CoM over the horizon from the measured CoM (the knots start now). With the
+        MPC in a worker (:class:`~planners.mpc_worker.ComMPCWorker`) this tick's request is sent and
+        the plan of the previous one (one re-plan period old) is taken; the first is waited for."""
+        t = estimate.t
+        inputs = self._mpc_inputs(estimate, contact)
+        if isinstance(self.mpc, ComMPCWorker):
+            if self._plan is None and self._pending_t is None:  # the first plan: waited for
+                plan, t0 = self.mpc.solve(*inputs), t
+            else:
+                plan, t0 = (self.mpc.result(), self._pending_t) if self._pending_t is not None else (None, t)
+                self.mpc.submit(*inputs)
+                self._pending_t = t
+        else:
+            plan, t0 = self.mpc.solve(*inputs), t
+        self._replan_t = t
+        if plan is not None:
+            self._plan = (t0, *plan)
+
+    def _mpc_inputs(self, estimate: StateEstimate, contact: ContactState) -> tuple:
+        """The inputs of a re-plan at ``estimate``'s time (:meth:`ComMPC.solve`'s arguments)."""
         o, t = self.mpc.opt, estimate.t
         N, h = o.knots, o.dt
         starts = t + np.arange(N) * h
@@ -191,10 +215,8 @@ class WalkingPlanner(Planner):
         com_now, com_end = REFERENCES.columns(now, "com_ref"), REFERENCES.columns(ends, "com_ref")
         obj_now = REFERENCES.columns(now, "obj_ref")
         obj = np.column_stack([obj_now[:, 0, :2], obj_now[:, 0, 2] - ground])
-        plan = self.mpc.solve(estimate.com[:2], estimate.com_vel[:2], com_end[:, 0, :2], com_end[:, 1, :2], com_now[:, 2, :2],
-                              com_now[:, 0, 2] - ground, obj, obj_now[:, 2], feet, stance)
-        if plan is not None:
-            self._plan = (t, *plan)
+        return (estimate.com[:2], estimate.com_vel[:2], com_end[:, 0, :2], com_end[:, 1, :2], com_now[:, 2, :2],
+                com_now[:, 0, 2] - ground, obj, obj_now[:, 2], feet, stance)
 
     def _planned_com(self, t: float):
         """The last MPC plan's CoM (position, velocity, acceleration; 2 each) at time t, or None
@@ -234,7 +256,8 @@ class WalkingPlanner(Planner):
             self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
         self._stance_prev[:] = contact.stance
         if self.mpc is not None:
-            if self._plan is None or t - self._plan[0] >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
+            last = self._replan_t if isinstance(self.mpc, ComMPCWorker) else (self._plan[0] if self._plan is not None else None)
+            if last is None or t - last >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
                 self._solve_mpc(estimate, contact)
             planned = self._planned_com(t)
             if planned is not None:

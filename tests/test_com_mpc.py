@@ -139,3 +139,54 @@ def test_a_walk_with_the_mpc_planner_holds_the_object():
     assert p["mpc_zmp_gap_max_m"] < 0.01
     assert log["object_pos"][-1, 1] < log["object_pos"][0, 1] - 0.015
     assert np.max(np.linalg.norm(log["object_pos"] - log["object_pos_ref"], axis=1)) < 0.01
+
+
+def test_the_worker_process_returns_the_plan_the_mpc_makes_here():
+    """The same inputs give the same plan, to the bit, in the worker process as in this one; requests
+    are answered in order while the caller goes on; the worker ends when it is closed."""
+    from planners.mpc_worker import ComMPCWorker
+
+    opts = ComMPCOptions(knots=8)
+    here, there = ComMPC(60.0, 0.3, opts), ComMPCWorker(60.0, 0.3, opts)
+    N = opts.knots
+    stance = np.ones((N, 4), bool)
+    stance[N // 2 :, [1, 2]] = False
+    inputs = [(np.array([dx, 0.0]), np.array([0.1, 0.0]), *plan_inputs(N, stance).values()) for dx in (0.0, 0.02, -0.01)]
+    for inp in inputs:
+        there.submit(*inp)  # all three in flight
+    for inp in inputs:
+        ours, theirs = here.solve(*inp), there.result()
+        for a, b in zip(ours, theirs):
+            assert np.array_equal(a, b)
+    assert there.stats()["mpc_calls"] == 3 and there.stats()["mpc_zmp_gap_max_m"] == here.zmp_gap_max
+    proc = there._proc
+    there.close()
+    assert proc.poll() is not None
+
+
+@pytest.mark.slow
+def test_the_mpc_in_a_worker_plans_from_the_state_one_period_earlier_and_is_deterministic():
+    """With planner.mpc_worker the plan in force from each re-plan tick on was made from the state at
+    the re-plan tick before (the first at once, the second keeps it); two runs give the same
+    references; the object is held."""
+    from benchmarks.episode.loop import Episode
+
+    def run():
+        ep = Episode(load_config(None, ["scenario.name=walk", "planner.com=mpc", "planner.mpc_worker=true"]))
+        replans, in_force, refs = [], [], []
+        for k in range(1000):
+            ep.tick(k)
+            pl = ep.planner
+            if not replans or pl._replan_t != replans[-1]:
+                replans.append(pl._replan_t)
+                in_force.append(pl._plan[0])
+            refs.append(pl.refs.com_pos.copy())
+        ep.planner.mpc.close()
+        return replans, in_force, np.array(refs), ep
+
+    replans, in_force, refs, ep = run()
+    assert len(replans) >= 45 and in_force[0] == replans[0] and in_force[1] == replans[0]
+    assert in_force[2:] == replans[1:-1]  # one re-plan period late, always
+    again = run()
+    assert np.array_equal(refs, again[2])
+    assert not ep.stop.reason and ep.planner.mpc.failures == 0
