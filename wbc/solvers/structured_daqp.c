@@ -31,7 +31,7 @@
 
 typedef struct {
     int n, m;
-    int *block_start, *block_end; /* per variable: the first variable of its block, one past its last */
+    int *block_end; /* per variable: one past the last variable of its block */
     /* the problem's buffers (owned by the caller) */
     const double *H, *g, *A, *lba, *uba, *lbz, *ubz;
     double *x, *info;
@@ -54,13 +54,8 @@ wbc_ldp *wbc_ldp_new(int n, int m, const int *block_end, const double *H, const 
     if (!p) return NULL;
     p->n = n;
     p->m = m;
-    p->block_start = malloc(sizeof(int) * n);
     p->block_end = malloc(sizeof(int) * n);
-    for (int j = 0, s = 0; j < n; ++j) {
-        if (j > 0 && block_end[j - 1] == j) s = j;
-        p->block_start[j] = s;
-        p->block_end[j] = block_end[j];
-    }
+    memcpy(p->block_end, block_end, sizeof(int) * n);
     p->H = H; p->g = g; p->A = A; p->lba = lba; p->uba = uba; p->lbz = lbz; p->ubz = ubz;
     p->x = x; p->info = info;
     daqp_default_settings(&p->settings);
@@ -83,7 +78,7 @@ wbc_ldp *wbc_ldp_new(int n, int m, const int *block_end, const double *H, const 
 
 void wbc_ldp_free(wbc_ldp *p) {
     if (!p) return;
-    free(p->block_start); free(p->block_end); free(p->R); free(p->Ri); free(p->v); free(p->u); free(p->M);
+    free(p->block_end); free(p->R); free(p->Ri); free(p->v); free(p->u); free(p->M);
     free(p->dl); free(p->du); free(p->lam); free(p->Az); free(p->sense); free(p->source);
     free(p);
 }
