@@ -81,6 +81,7 @@ class WalkingPlanner(Planner):
         self.gait_timing = None
         """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
         self.mpc = com_mpc
+        self._mpc_in_worker = isinstance(com_mpc, ComMPCWorker)
         self._plan: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None  # t0, C, V, A of the plan in force
         self._replan_t: float | None = None  # the last re-plan tick
         self._pending_t: float | None = None  # the state time of the request a worker is solving
@@ -99,7 +100,7 @@ class WalkingPlanner(Planner):
         self.nominal = estimate.feet - estimate.feet.mean(axis=0)  # the start stance, centred on the CoM
         self.nominal[:, 2] = 0.0
         self.touchdown_errors.clear()
-        if isinstance(self.mpc, ComMPCWorker):
+        if self._mpc_in_worker:
             self.mpc.start()
         if self.terrain is not None:  # the foot frame's height above the ground it stands on
             self.foot_z0 = float(np.median(estimate.feet[:, 2] - self.terrain.map.height(estimate.feet[:, :2])))
@@ -178,7 +179,7 @@ class WalkingPlanner(Planner):
         the plan of the previous one (one re-plan period old) is taken; the first is waited for."""
         t = estimate.t
         inputs = self._mpc_inputs(estimate, contact)
-        if isinstance(self.mpc, ComMPCWorker):
+        if self._mpc_in_worker:
             if self._plan is None and self._pending_t is None:  # the first plan: waited for
                 plan, t0 = self.mpc.solve(*inputs), t
             else:
@@ -256,7 +257,7 @@ class WalkingPlanner(Planner):
             self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
         self._stance_prev[:] = contact.stance
         if self.mpc is not None:
-            last = self._replan_t if isinstance(self.mpc, ComMPCWorker) else (self._plan[0] if self._plan is not None else None)
+            last = self._replan_t if self._mpc_in_worker else (self._plan[0] if self._plan is not None else None)
             if last is None or t - last >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
                 self._solve_mpc(estimate, contact)
             planned = self._planned_com(t)

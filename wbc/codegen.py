@@ -149,31 +149,42 @@ def _install(cc: str, src: Path, lib: Path, link: tuple[str, ...]) -> None:
     os.replace(tmp_stamp, lib.with_suffix(".sha256"))
 
 
+def _cached_library(cc: str, src: Path, name: str, link: tuple[str, ...], notice: str) -> tuple[Path, bool]:
+    """The verified library of C file ``src`` in the cache, compiled (and ``notice`` printed) unless
+    it is there; keyed by the source, the flags, the compiler and the archives ``link`` names."""
+    code = src.read_bytes() + b"".join(Path(a).read_bytes() for a in link if Path(a).is_file())
+    key = hashlib.sha256(code + " ".join((*CFLAGS, *link)).encode() + cc.encode()).hexdigest()[:20]
+    lib = cache_dir() / f"{name}_{key}.so"
+    cached = _verified(lib)
+    if not cached:
+        if notice:
+            print(notice.format(kb=src.stat().st_size // 1024, dir=lib.parent), file=sys.stderr, flush=True)
+        try:
+            _install(cc, src, lib, link)
+        except OSError as exc:  # a read-only or full cache
+            raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
+    return lib, cached
+
+
+def _compiler(what: str) -> str:
+    cc = c_compiler()
+    if cc is None:
+        raise CompileError(f"no C compiler found for {what} (set $CC, or use controller.codegen = 'vm')")
+    return cc
+
+
 def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True) -> tuple[ca.Function, float, bool]:
     """Compile ``f`` to a shared library (cached, verified); return (external function, seconds, was_cached).
 
     ``link``: extra compiler arguments (include directories, static libraries). Raises
     :class:`CompileError` when there is no compiler or the compiler fails.
     """
-    cc = c_compiler()
-    if cc is None:
-        raise CompileError("no C compiler found (set $CC, or use controller.codegen = 'vm')")
+    cc = _compiler(f.name())
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        src = generate_c(f, Path(tmp))
-        code = src.read_bytes()
-        key = hashlib.sha256(code + " ".join((*CFLAGS, *link)).encode() + cc.encode()).hexdigest()[:20]
-        lib = cache_dir() / f"{f.name()}_{key}.so"
-        cached = _verified(lib)
-        if not cached:
-            if notice:
-                print(f"legged-waiter: compiling {f.name()} ({len(code) // 1024} kB of C; seconds, once) "
-                      f"into {lib.parent} (set LEGGED_WAITER_CACHE to move it); later runs load it from there",
-                      file=sys.stderr, flush=True)
-            try:
-                _install(cc, src, lib, link)
-            except OSError as exc:  # a read-only or full cache
-                raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
+        msg = (f"legged-waiter: compiling {f.name()} ({{kb}} kB of C; seconds, once) into {{dir}} "
+               "(set LEGGED_WAITER_CACHE to move it); later runs load it from there") if notice else ""
+        lib, cached = _cached_library(cc, generate_c(f, Path(tmp)), f.name(), link, msg)
     try:
         ext = ca.external(f.name(), str(lib))
     except RuntimeError:
@@ -188,21 +199,9 @@ def compile_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -
     """Compile the C file ``src`` (one of this package's own) to a cached, verified shared library;
     return (library path, seconds, was_cached). Raises :class:`CompileError` like
     :func:`compile_cached`."""
-    cc = c_compiler()
-    if cc is None:
-        raise CompileError(f"no C compiler found for {src.name} (set $CC)")
+    cc = _compiler(src.name)
     t0 = time.perf_counter()
-    code = src.read_bytes() + b"".join(Path(a).read_bytes() for a in link if Path(a).is_file())  # and the archives it links
-    key = hashlib.sha256(code + " ".join((*CFLAGS, *link)).encode() + cc.encode()).hexdigest()[:20]
-    lib = cache_dir() / f"{src.stem}_{key}.so"
-    cached = _verified(lib)
-    if not cached:
-        if notice:
-            print(f"legged-waiter: compiling {src.name} into {lib.parent} (once)", file=sys.stderr, flush=True)
-        try:
-            _install(cc, src, lib, link)
-        except OSError as exc:
-            raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
+    lib, cached = _cached_library(cc, src, src.stem, link, f"legged-waiter: compiling {src.name} into {{dir}} (once)" if notice else "")
     return lib, time.perf_counter() - t0, cached
 
 

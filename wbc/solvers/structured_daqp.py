@@ -87,21 +87,10 @@ class StructuredDaqp:
     def __call__(self) -> int:
         return self._solve(self._handle)
 
-    @property
-    def violation(self) -> float:
-        return float(self.info[0])
-
-    @property
-    def exitflag(self) -> int:
-        return int(self.info[1])
-
-    @property
-    def iterations(self) -> int:
-        return int(self.info[2])
-
-    @property
-    def seconds(self) -> float:
-        return float(self.info[3])
+    violation = property(lambda self: float(self.info[0]), doc="the solution's largest violation of the QP's rows and bounds")
+    exitflag = property(lambda self: int(self.info[1]), doc="DAQP's exit flag (1 optimal; -9 H not positive definite)")
+    iterations = property(lambda self: int(self.info[2]), doc="DAQP's iterations")
+    seconds = property(lambda self: float(self.info[3]), doc="the wall time of the last call (s)")
 
     def __del__(self) -> None:
         handle, self._handle = getattr(self, "_handle", None), None
