@@ -225,14 +225,22 @@ def read_config_file(path: str | Path) -> dict[str, Any]:
         if run_id and config_digest(data) != run_id:
             raise ConfigError(f"config file {str(p)!r}: its content is run {config_digest(data)}, not the run {p.stem} its name says "
                               "(edited after its campaign stored it); copy it under another name to run the edited config")
-        for (section, key), value in ADDED_SINCE.items():
-            if isinstance(data.get(section), dict):
-                data[section].setdefault(key, value)
-        return data
+        return with_keys_added_since(data)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+
+
+def with_keys_added_since(data: dict) -> dict:
+    """A stored JSON config (every key of its version) with the keys added since at the values
+    that do what its version's code did (:data:`ADDED_SINCE`); a key of neither gets today's default
+    when the values are applied to a :class:`Config`."""
+    out = {sec: dict(v) if isinstance(v, dict) else v for sec, v in data.items()}
+    for (section, key), value in ADDED_SINCE.items():
+        if isinstance(out.get(section), dict):
+            out[section].setdefault(key, value)
+    return out
 
 
 def stored_config_today(data: dict, run_id: str | None = None, summary: dict | None = None, origin: str = "config") -> dict:

@@ -171,3 +171,39 @@ def test_wilson_intervals_hold_the_rate_even_at_zero_and_all_successes():
         assert 0.0 <= lo <= k / n + 1e-12 and k / n - 1e-12 <= hi <= 1.0
     lo, hi = wilson_interval(4, 4)
     assert lo < 0.6 < hi  # n = 4 says little: the interval is wide
+
+
+def test_runs_stored_before_a_key_was_added_stay_the_campaigns_rows(tmp_path, tiny):
+    """A config key added since (here ``planner.mpc_worker``, at the value the code behaved as) gives
+    every run a new id: the stored runs are found by their stored configs, the campaign file of
+    before is the same campaign, and resuming neither redoes them nor drops their rows."""
+    from benchmarks.config import config_digest
+
+    store = CampaignStore(tmp_path / "out", tiny)
+    specs = tiny.runs()
+    _fake_results(store, specs)
+    old_ids = []
+    for spec in specs:  # the directory as the version before the key wrote it
+        config = json.loads(json.dumps(spec.config))
+        del config["planner"]["mpc_worker"]
+        old = config_digest(config)
+        assert old != spec.run_id
+        result = json.loads(store.result_path(spec).read_text())
+        result["row"]["run_id"] = old
+        (store.runs_dir / f"{old}.json").write_text(json.dumps(result))
+        store.result_path(spec).unlink()
+        (store.dir / "configs" / f"{old}.json").write_text(json.dumps(config))
+        old_ids.append(old)
+    meta = json.loads((store.dir / "campaign.json").read_text())
+    del meta["base"]["planner"]["mpc_worker"]
+    (store.dir / "campaign.json").write_text(json.dumps(meta))
+    edited = json.loads((store.dir / "configs" / f"{old_ids[2]}.json").read_text())
+    edited["object"]["mass"] = 0.25  # no longer this campaign's cell: not taken for one
+    (store.dir / "configs" / f"{old_ids[2]}.json").write_text(json.dumps(edited))
+
+    again = CampaignStore(tmp_path / "out", tiny)  # the same campaign: not refused
+    assert again.earlier_ids == {specs[0].run_id: old_ids[0], specs[1].run_id: old_ids[1]}
+    assert again.done(specs[0]) and again.done(specs[1]) and not again.done(specs[2])
+    again.write_table(specs)
+    df = pd.read_csv(tmp_path / "out" / "runs.csv")
+    assert list(df["run_id"]) == old_ids[:2] and list(df["R"]) == pytest.approx([0.37, 0.371])

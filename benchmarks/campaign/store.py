@@ -4,7 +4,9 @@ A finished run is one JSON file ``runs/<id>.json``, written atomically by the pr
 ``runs.csv`` is rebuilt from those files (atomically) after every run. So a campaign killed at any
 moment (even ``kill -9``) loses at most the runs in flight, and running it again does only the runs
 without a file, or whose file was made by other code (the row's ``code_digest``), or whose file is
-damaged (named in a warning, then redone): no duplicate, torn or lost rows. One process at a time
+damaged (named in a warning, then redone): no duplicate, torn or lost rows. A run stored before a
+config key was added (which changes every run's id) is found by its stored config, read with the
+key at the value its code behaved as, and stays the campaign's row until redone. One process at a time
 uses a directory (an advisory lock, ``.lock``), and a directory holds one campaign: another one
 (a different base, ``--set``, axes, variants, repetitions or seeds) is refused, naming what differs. A run that raises,
 crashes or times out is a row whose ``status`` says so (``error``, ``crashed``, ``timeout_wall``)
@@ -179,7 +181,37 @@ class CampaignStore:
         return self.runs_dir / f"{spec.run_id}.json"
 
     def result(self, spec: RunSpec) -> dict | None:
-        return read_result(self.result_path(spec))
+        """The run's stored result: under its id, else under the id an earlier version gave the same
+        config (:meth:`earlier_ids`)."""
+        result = read_result(self.result_path(spec))
+        if result is None and spec.run_id in self.earlier_ids:
+            result = read_result(self.runs_dir / f"{self.earlier_ids[spec.run_id]}.json")
+        return result
+
+    @functools.cached_property
+    def earlier_ids(self) -> dict[str, str]:
+        """Today's run id -> the id of a stored run of the same config made before a key was added
+        to the config (a run's id hashes every key its version had, so a new key gives every run a
+        new id): its stored config (``configs/<id>.json``) read as ``waiter run`` reads it, with the
+        keys added since at the values its code behaved as, is today's config of that id. Such a run
+        is this campaign's row until it is redone (its result made by older code); its files stay."""
+        from ..config import ConfigError, config_from_dict, read_config_file
+
+        if self.campaign is None:
+            return {}
+        today = {spec.run_id for spec in self.campaign.runs()}
+        out: dict[str, str] = {}
+        for path in sorted(self.runs_dir.glob("*.json")):
+            config = self.dir / "configs" / path.name
+            if path.stem in today or not config.is_file():
+                continue
+            try:
+                run_id = config_from_dict(read_config_file(config)).digest()
+            except (ConfigError, OSError, ValueError, TypeError):
+                continue  # not a run of this campaign's configs (edited, damaged, or of keys no longer known)
+            if run_id in today:
+                out.setdefault(run_id, path.stem)
+        return out
 
     def done(self, spec: RunSpec, retry_failed: bool = False) -> bool:
         """A result of this run made by the current code exists (older code's results are redone, and
@@ -211,7 +243,8 @@ class CampaignStore:
 
     def record(self, spec: RunSpec, row: dict, extra: dict | None = None) -> None:
         """Store a run's row unless its process already did (first write wins)."""
-        if not self.done(spec):
+        mine = read_result(self.result_path(spec))
+        if mine is None or mine["row"].get("code_digest") != run_digest(spec):
             write_json_atomic(self.result_path(spec), {"row": row, **(extra or {})})
 
     def adopt(self, other: Path, specs: list[RunSpec]) -> int:
@@ -265,9 +298,24 @@ LOCK_FILE = ".lock"
 
 
 def _identity_differences(stored: dict, current: dict) -> list[str]:
-    """The identity fields in which a stored ``campaign.json`` differs from ``current`` (compared as JSON)."""
+    """The identity fields in which a stored ``campaign.json`` differs from ``current`` (compared as
+    JSON; the base as today reads it: a config key added since the file was written takes the value
+    its code behaved as, :func:`benchmarks.config.with_keys_added_since`)."""
     now = json.loads(json.dumps(current, default=_json_default))
+    if isinstance(stored.get("base"), dict):
+        stored = {**stored, "base": _base_today(stored["base"])}
     return [k for k in IDENTITY if k in stored and stored[k] != now.get(k)]  # a key older files lack is not compared
+
+
+def _base_today(base: dict) -> dict:
+    """A stored campaign's base (a whole config of its version) with today's keys; as it is when it
+    is no valid config today (it then differs from any current base)."""
+    from ..config import ConfigError, config_from_dict, with_keys_added_since
+
+    try:
+        return json.loads(json.dumps(config_from_dict(with_keys_added_since(base)).to_dict(), default=_json_default))
+    except (ConfigError, ValueError, TypeError):
+        return base
 
 
 @contextlib.contextmanager
