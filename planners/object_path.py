@@ -14,6 +14,7 @@ and the robot 2 cm clear of it. The time law along the path is a smooth ramp to 
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,6 +112,28 @@ class TimeLaw:
         acc = self.v / self.Tr * (30 * x**2 - 60 * x**3 + 30 * x**4)
         return pos, vel, acc
 
+    def _ramp_at(self, tau: float) -> tuple[float, float, float]:
+        """:meth:`_ramp` at one time, in the same operations (the same values)."""
+        x = min(max(tau / self.Tr, 0.0), 1.0)
+        vel = self.v * (10 * x**3 - 15 * x**4 + 6 * x**5)
+        pos = self.v * self.Tr * (2.5 * x**4 - 3 * x**5 + x**6)
+        acc = self.v / self.Tr * (30 * (x * x) - 60 * x**3 + 30 * x**4)  # numpy squares x**2 by x * x
+        return pos, vel, acc
+
+    def at(self, t: float) -> tuple[float, float, float]:
+        """(s, s', s'') at one time: the branch :meth:`__call__` selects, without its arrays."""
+        tau = float(t) - self.t0
+        if tau <= 0:
+            return 0.0, 0.0, 0.0
+        if tau >= 2 * self.Tr + self.cruise:
+            return self.L, 0.0, 0.0
+        if tau >= self.Tr + self.cruise:
+            pos, vel, acc = self._ramp_at(self.Tr - (tau - self.Tr - self.cruise))
+            return self.L - pos, vel, -acc
+        if tau >= self.Tr:
+            return self._s1 + self.v * (tau - self.Tr), self.v, 0.0
+        return self._ramp_at(tau)
+
     def __call__(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         tau = np.asarray(t, float) - self.t0
         up = self._ramp(tau)
@@ -167,6 +190,21 @@ class ObjectTrajectory:
         P, V, A = self.sample_at([t])
         return P[0], V[0], A[0]
 
+    def sample_one(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`sample_at` at the one time ``t`` ((1, 3) arrays, the same values), in scalar
+        arithmetic where the profile allows it (a swing's start asks for one time, in a tick)."""
+        at = getattr(self.z_of_s, "at", None)
+        if type(self).sample_at is not ObjectTrajectory.sample_at or at is None:
+            return self.sample_at([t])
+        s, sd, sdd = self.law.at(t)
+        z, z1, z2 = at(s)
+        P, V, A = np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3))
+        P[0, :2] = self.start[:2] + s * self.u
+        V[0, :2] = sd * self.u
+        A[0, :2] = sdd * self.u
+        P[0, 2], V[0, 2], A[0, 2] = z, z1 * sd, z2 * (sd * sd) + z1 * sdd
+        return P, V, A
+
     def sample(self, dt: float = 0.01):
         """Times and (T, 3) positions, velocities, accelerations."""
         t = np.arange(0.0, self.duration + dt, dt)
@@ -197,16 +235,38 @@ def plan_object_path(name: str, course: Course, side: float, speed: float, clear
     return traj
 
 
-def _spline_profile(spline: CubicSpline):
-    """s -> (z, z', z'') of a cubic spline, clamped to its knots."""
-    lo, hi = float(spline.x[0]), float(spline.x[-1])
-    d1, d2 = spline.derivative(1), spline.derivative(2)
+class _SplineProfile:
+    """s -> (z, z', z'') of a cubic spline, clamped to its knots (arrays), and :meth:`at` one s."""
 
-    def f(ss: np.ndarray):
-        ss = np.clip(ss, lo, hi)
-        return spline(ss), d1(ss), d2(ss)
+    def __init__(self, spline: CubicSpline) -> None:
+        self.lo, self.hi = float(spline.x[0]), float(spline.x[-1])
+        self.pieces = (spline, spline.derivative(1), spline.derivative(2))
+        self._knots = spline.x.tolist()
+        self._coefs = [poly.c.T.tolist() for poly in self.pieces]  # per piece, per interval: highest power first
 
-    return f
+    def __call__(self, ss: np.ndarray):
+        ss = np.clip(ss, self.lo, self.hi)
+        return tuple(poly(ss) for poly in self.pieces)
+
+    def at(self, s: float) -> tuple[float, float, float]:
+        """The three at one s, summed as scipy's piecewise polynomials sum them (lowest power first,
+        the powers by repeated products: the same values)."""
+        s = min(max(s, self.lo), self.hi)
+        i = min(max(bisect.bisect_right(self._knots, s) - 1, 0), len(self._knots) - 2)
+        d = s - self._knots[i]
+        out = []
+        for coefs in self._coefs:
+            c = coefs[i]
+            total, power = 0.0, 1.0
+            for k in range(len(c) - 1, -1, -1):
+                total = total + c[k] * power
+                power *= d
+            out.append(total)
+        return out[0], out[1], out[2]
+
+
+def _spline_profile(spline: CubicSpline) -> _SplineProfile:
+    return _SplineProfile(spline)
 
 
 def _quintic_profile(s: np.ndarray, z_nom: float, zmax: np.ndarray):

@@ -5,17 +5,44 @@ from __future__ import annotations
 import numpy as np
 
 
-def _cubic_rest_to_rest(z0: float, z1: float, T: float, s: np.ndarray):
-    """Position, velocity, acceleration at times s in [0, T] of the cubic from z0 to z1, at rest at both ends."""
+class SwingTimes:
+    """What :func:`swing_trajectory` computes from the swing's length ``T`` and the sample times
+    ``ts`` alone (the smoothstep's polynomials, the powers of the time into each half, which samples
+    are before, in the lift and past the end): a planner whose swings share their length and
+    sample times makes it once, and each swing is then a few array operations (the same values)."""
+
+    def __init__(self, T: float, ts: np.ndarray) -> None:
+        ts = np.asarray(ts, float)
+        self.T, self.ts = T, ts
+        self.h = h = T / 2.0
+        tc = np.clip(ts, 0.0, T)
+        x = (tc / T)[:, None]
+        self.smooth = (10 * x**3 - 15 * x**4 + 6 * x**5, 30 * x**2 - 60 * x**3 + 30 * x**4, 60 * x - 180 * x**2 + 120 * x**3)
+        self.lift = (tc, tc**2, tc**3)
+        down = tc - h
+        self.lower = (down, down**2, down**3)
+        self.up = tc < h
+        self.before = ts <= 0.0
+        self.late = ts > T
+        self.late_s = ts[self.late] - T
+
+    def matches(self, T: float, ts: np.ndarray) -> bool:
+        return T == self.T and (ts is self.ts or (ts.shape == self.ts.shape and bool(np.array_equal(ts, self.ts))))
+
+
+def _cubic_rest_to_rest(z0: float, z1: float, T: float, s: tuple[np.ndarray, np.ndarray, np.ndarray]):
+    """Position, velocity, acceleration of the cubic from z0 to z1 over [0, T], at rest at both ends,
+    at the times whose (s, s^2, s^3) are given."""
+    s1, s2, s3 = s
     a2 = 3 * (z1 - z0) / T**2
     a3 = 2 * (z0 - z1) / T**3
-    return z0 + a2 * s**2 + a3 * s**3, 2 * a2 * s + 3 * a3 * s**2, 2 * a2 + 6 * a3 * s
+    return z0 + a2 * s2 + a3 * s3, 2 * a2 * s1 + 3 * a3 * s2, 2 * a2 + 6 * a3 * s1
 
 
 def swing_trajectory(start: np.ndarray, end: np.ndarray, height: float, T: float, ts: np.ndarray,
-                     descent_speed: float = 0.2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     descent_speed: float = 0.2, times: SwingTimes | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Foot positions, velocities and accelerations (each len(ts) x 3) at the times ``ts`` of a swing
-    of length T from ``start`` to ``end``.
+    of length T from ``start`` to ``end`` (``times``: :class:`SwingTimes` of this T and ts, made once).
 
     Height: two cubic splines, lift (from ``start`` at rest to the apex, ``height`` above the
     higher end, zero vertical speed) and lower (from the apex to ``end`` at rest), each T / 2.
@@ -26,26 +53,27 @@ def swing_trajectory(start: np.ndarray, end: np.ndarray, height: float, T: float
     """
     start, end = np.asarray(start, float), np.asarray(end, float)
     ts = np.asarray(ts, float)
-    h = T / 2.0
+    if times is None or not times.matches(T, ts):
+        times = SwingTimes(T, ts)
+    n = times.ts.size
     apex = max(start[2], end[2]) + height
-    tc = np.clip(ts, 0.0, T)
-    x = (tc / T)[:, None]
     d = end[:2] - start[:2]
-    pos = np.empty((ts.size, 3))
-    vel = np.zeros((ts.size, 3))
-    acc = np.zeros((ts.size, 3))
-    pos[:, :2] = start[:2] + d * (10 * x**3 - 15 * x**4 + 6 * x**5)
-    vel[:, :2] = d * (30 * x**2 - 60 * x**3 + 30 * x**4) / T
-    acc[:, :2] = d * (60 * x - 180 * x**2 + 120 * x**3) / T**2
-    up = tc < h
-    zu, vu, au = _cubic_rest_to_rest(start[2], apex, h, tc)
-    zd, vd, ad = _cubic_rest_to_rest(apex, end[2], h, tc - h)
+    b0, b1, b2 = times.smooth
+    pos = np.empty((n, 3))
+    vel = np.zeros((n, 3))
+    acc = np.zeros((n, 3))
+    pos[:, :2] = start[:2] + d * b0
+    vel[:, :2] = d * b1 / T
+    acc[:, :2] = d * b2 / T**2
+    up = times.up
+    zu, vu, au = _cubic_rest_to_rest(start[2], apex, times.h, times.lift)
+    zd, vd, ad = _cubic_rest_to_rest(apex, end[2], times.h, times.lower)
     pos[:, 2], vel[:, 2], acc[:, 2] = np.where(up, zu, zd), np.where(up, vu, vd), np.where(up, au, ad)
-    before, late = ts <= 0.0, ts > T
+    before, late = times.before, times.late
     pos[before], vel[before], acc[before] = start, 0.0, 0.0
-    if late.any():
+    if times.late_s.size:
         pos[late] = end
-        pos[late, 2] -= descent_speed * (ts[late] - T)
+        pos[late, 2] -= descent_speed * times.late_s
         vel[late] = [0.0, 0.0, -descent_speed]
         acc[late] = 0.0
     return pos, vel, acc

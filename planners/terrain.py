@@ -98,10 +98,19 @@ class TerrainFootholds:
         """The foothold (x, y) nearest to ``nominal_xy`` that is safe (the margins), and the ground's
         height there (the search grid, nearest first, in chunks: most footholds are near their
         nominal one, and a swing's start is one tick)."""
+        return self.choose_many(np.atleast_2d(np.asarray(nominal_xy, float)))[0]
+
+    def choose_many(self, nominal_xy: np.ndarray) -> list[tuple[np.ndarray, float]]:
+        """:meth:`choose` for each row of ``nominal_xy`` (k x 2: a swing's feet), the nominal points
+        tested in one query."""
         nominal_xy = np.asarray(nominal_xy, float)
         z0, face, top = self.map.query(nominal_xy)
-        if self._safe(face, top)[0]:
-            return nominal_xy, float(z0[0])
+        safe = self._safe(face, top)
+        return [(nominal_xy[i], float(z0[i])) if safe[i] else self._search(nominal_xy[i], float(z0[i]))
+                for i in range(len(nominal_xy))]
+
+    def _search(self, nominal_xy: np.ndarray, z0: float) -> tuple[np.ndarray, float]:
+        """The nearest safe point of the search grid around an unsafe nominal foothold."""
         for k in range(0, len(self._offsets), self.CHUNK):
             cand = nominal_xy + self._offsets[k:k + self.CHUNK]
             z, face, top = self.map.query(cand)
@@ -110,4 +119,4 @@ class TerrainFootholds:
                 self.moved += 1
                 return cand[ok[0]], float(z[ok[0]])
         self.unsafe += 1
-        return nominal_xy, float(z0[0])
+        return nominal_xy, z0

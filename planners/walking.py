@@ -13,7 +13,7 @@ from .com_mpc import ComMPC
 from .mpc_worker import ComMPCWorker
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
-from .swing import swing_trajectory
+from .swing import SwingTimes, swing_trajectory
 from .terrain import TerrainFootholds
 
 TABLE_COLUMNS = TIME_ONLY.stop
@@ -77,6 +77,7 @@ class WalkingPlanner(Planner):
         self.refs = References()
         self._swing_key: tuple | None = None
         self._swing_tab: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._times: SwingTimes | None = None
         self._stance_prev = np.ones(4, dtype=bool)
         self.gait_timing = None
         """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
@@ -148,27 +149,38 @@ class WalkingPlanner(Planner):
         """Tabulate the swing of ``pair`` starting at ``start`` (nominal length plus the extension)."""
         g = self.gait
         t_mid = start + g.swing_s + g.stance_s / 2.0
-        P, V, A = self.traj.sample_at([t_mid])
+        P, V, A = self.traj.sample_one(t_mid)
         c_mid = self.com_reference(P, V, A)[0][0]
         com_vel_ref = self.refs.com_vel  # this tick's
-        ts = np.arange(int(np.ceil((g.swing_s + g.max_extension_s) / self.dt)) + 2) * self.dt
+        times = self._swing_times(g.swing_s, int(np.ceil((g.swing_s + g.max_extension_s) / self.dt)) + 2)
         planned = self._planned_com(t_mid)
         staying = [j for j in range(4) if j not in pair and estimate.foot_contact[j]] if self.aim_lowest else []
         lowest = estimate.feet[staying, 2].min() if staying else np.inf  # of the feet that stay down
-        for i in pair:
-            target = c_mid + self.nominal[i]
-            if planned is None:
-                target[:2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
-            else:
-                target[:2] = planned[0] + self.nominal[i, :2]
-            if self.terrain is None:
+        targets = c_mid + self.nominal[list(pair)]
+        if planned is None:
+            targets[:, :2] += self.raibert_gain * (estimate.com_vel[:2] - com_vel_ref[:2]) * g.stance_s / 2.0
+        else:
+            targets[:, :2] = planned[0] + self.nominal[list(pair), :2]
+        chosen = self.terrain.choose_many(targets[:, :2]) if self.terrain is not None else None
+        for row, i in enumerate(pair):
+            target = targets[row]
+            if chosen is None:
                 target[2] = min(estimate.feet[i, 2], lowest)
             else:
-                target[:2], ground = self.terrain.choose(target[:2])
+                target[:2], ground = chosen[row]
                 target[2] = ground + self.foot_z0
             self._targets[i] = target
-            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, ts)
+            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, times.ts,
+                                                  times=times)
         self._swing_key = (pair, start)
+
+    def _swing_times(self, swing_s: float, samples: int) -> SwingTimes:
+        """The swing's sample times (one per tick, past the nominal end by the longest extension)
+        and what depends on them alone, made again only when the swing's length changes."""
+        times = self._times
+        if times is None or times.T != swing_s or times.ts.size != samples:
+            times = self._times = SwingTimes(swing_s, np.arange(samples) * self.dt)
+        return times
 
     def _rows(self, ts: np.ndarray) -> np.ndarray:
         return self.table[np.minimum(np.rint(ts / self.dt).astype(int), len(self.table) - 1)]

@@ -5,7 +5,7 @@ import pytest
 
 from planners.gait import TrotScheduler
 from planners.object_path import allowed_height, plan_object_path
-from planners.swing import swing_reference, swing_trajectory
+from planners.swing import SwingTimes, swing_reference, swing_trajectory
 from robots import ParameterError, UnknownNameError, paper_course
 from robots.course import Course
 
@@ -100,6 +100,33 @@ def test_swing_spline_is_continuous_and_reaches_its_height():
     # late touchdown: it keeps descending
     p_late, v_late, _ = swing_reference(start, end, h, T, T + 0.02)
     assert p_late[2] < end[2] and v_late[2] < 0
+
+
+def test_a_swing_from_shared_sample_times_is_the_same_swing():
+    """The walking planner makes a swing's time-only parts once (SwingTimes) and each swing's start
+    from them: every sample, before the start, in both halves and past the end (a late touchdown),
+    is the one computed on its own, to the bit."""
+    rng = np.random.default_rng(3)
+    T, ts = 0.115, np.arange(-3, 180) * DT
+    times = SwingTimes(T, ts)
+    for _ in range(50):
+        start, end = rng.normal(size=3) * 0.2, rng.normal(size=3) * 0.2
+        alone = swing_trajectory(start, end, 0.05, T, ts.copy())
+        shared = swing_trajectory(start, end, 0.05, T, ts, times=times)
+        assert all(np.array_equal(a, b) for a, b in zip(alone, shared))
+    other = swing_trajectory(start, end, 0.05, 0.1, ts, times=times)  # another length: not the shared times
+    assert np.array_equal(other[0], swing_trajectory(start, end, 0.05, 0.1, ts.copy())[0])
+
+
+def test_one_time_sample_of_the_object_reference_is_the_vectorised_one():
+    """``sample_one`` (a swing start's one time, in scalar arithmetic) gives sample_at's values to
+    the bit: before the start, on both ramps, cruising, after the end, and at the branch points."""
+    traj = plan_object_path("paper", paper_course(), 0.08, 0.15)
+    law = traj.law
+    ts = np.concatenate([np.linspace(-0.5, traj.duration + 0.5, 3001),
+                         [law.t0, law.t0 + law.Tr, law.t0 + law.Tr + law.cruise, law.t0 + 2 * law.Tr + law.cruise]])
+    for t in ts:
+        assert all(np.array_equal(a, b) for a, b in zip(traj.sample_at([t]), traj.sample_one(t)))
 
 
 @pytest.mark.parametrize("planner", ["paper", "quintic"])

@@ -68,3 +68,15 @@ def test_no_safe_point_in_reach_keeps_the_nominal_foothold():
     nominal = np.array(plate.center)
     xy, z = rule.choose(nominal)
     assert xy == pytest.approx(nominal) and z == pytest.approx(plate.height) and rule.unsafe == 1
+
+
+def test_a_swings_feet_chosen_together_are_each_ones_choice():
+    """``choose_many`` (a swing's two feet in one query) returns what ``choose`` returns for each."""
+    plate = BLOCKS["plate_1"]
+    edge = plate.center[1] - plate.size[1] / 2
+    nominal = np.array([[plate.center[0], edge + 0.01], [plate.center[0], edge - 0.07], [plate.center[0], edge - 0.045]])
+    together = TerrainFootholds(MAP).choose_many(nominal)
+    alone = TerrainFootholds(MAP)
+    for (xy, z), row in zip(together, nominal):
+        xy1, z1 = alone.choose(row)
+        assert np.array_equal(xy, xy1) and z == z1
