@@ -54,6 +54,11 @@ RUN_ID = re.compile(r"[0-9a-f]{12}")
 """A run's id: the first 12 hex digits of its resolved config's SHA-256 (:func:`config_digest`)."""
 DIGEST_OMITS_AT_DEFAULT = ("robot",)
 """Sections whose default value is not part of a run's id (the robot: every run before it was DogBot's)."""
+DIGEST_OMITS_KEYS_AT = {("planner", "mpc_worker"): False}
+"""Keys added since the stored runs, at the value that does what the code did before them: left out
+of a run's id while they hold it, so that adding a key does not give every stored run a new id (a
+run whose config lacks a key that is in its id is still found by its stored config:
+``CampaignStore.earlier_ids``)."""
 DIGEST_PROFILE_NAMES = {"closed_loop": "default", "default": "backend", "low_accuracy": "low_accuracy@1e-3"}
 """The names of ``controller.solver_settings``'s profiles as a run's id spells them: the names they
 had before version 0.4 (``wbc.solvers.settings.RENAMED``), so that a stored run keeps its id; a
@@ -86,6 +91,9 @@ def config_digest(values: dict[str, dict[str, Any]], as_written: bool = False) -
     ctrl = d.get("controller")
     if isinstance(ctrl, dict) and not as_written:
         d["controller"] = _controller_as_in_id(ctrl)
+    for (sec, key), value in DIGEST_OMITS_KEYS_AT.items():
+        if isinstance(d.get(sec), dict) and key in d[sec] and d[sec][key] == value:
+            d[sec] = {k: v for k, v in d[sec].items() if k != key}
     for sec in DIGEST_OMITS_AT_DEFAULT:
         if sec in d and d[sec] == dataclasses.asdict(Config.__dataclass_fields__[sec].default_factory()):
             del d[sec]

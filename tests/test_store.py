@@ -174,9 +174,9 @@ def test_wilson_intervals_hold_the_rate_even_at_zero_and_all_successes():
 
 
 def test_runs_stored_before_a_key_was_added_stay_the_campaigns_rows(tmp_path, tiny):
-    """A config key added since (here ``planner.mpc_worker``, at the value the code behaved as) gives
-    every run a new id: the stored runs are found by their stored configs, the campaign file of
-    before is the same campaign, and resuming neither redoes them nor drops their rows."""
+    """A config key added since (here ``planner.foothold_top_margin``, at the value the code behaved
+    as) gives every run a new id: the stored runs are found by their stored configs, the campaign
+    file of before is the same campaign, and resuming neither redoes them nor drops their rows."""
     from benchmarks.config import config_digest
 
     store = CampaignStore(tmp_path / "out", tiny)
@@ -185,7 +185,7 @@ def test_runs_stored_before_a_key_was_added_stay_the_campaigns_rows(tmp_path, ti
     old_ids = []
     for spec in specs:  # the directory as the version before the key wrote it
         config = json.loads(json.dumps(spec.config))
-        del config["planner"]["mpc_worker"]
+        del config["planner"]["foothold_top_margin"]
         old = config_digest(config)
         assert old != spec.run_id
         result = json.loads(store.result_path(spec).read_text())
@@ -195,7 +195,7 @@ def test_runs_stored_before_a_key_was_added_stay_the_campaigns_rows(tmp_path, ti
         (store.dir / "configs" / f"{old}.json").write_text(json.dumps(config))
         old_ids.append(old)
     meta = json.loads((store.dir / "campaign.json").read_text())
-    del meta["base"]["planner"]["mpc_worker"]
+    del meta["base"]["planner"]["foothold_top_margin"]
     (store.dir / "campaign.json").write_text(json.dumps(meta))
     edited = json.loads((store.dir / "configs" / f"{old_ids[2]}.json").read_text())
     edited["object"]["mass"] = 0.25  # no longer this campaign's cell: not taken for one
@@ -207,3 +207,17 @@ def test_runs_stored_before_a_key_was_added_stay_the_campaigns_rows(tmp_path, ti
     again.write_table(specs)
     df = pd.read_csv(tmp_path / "out" / "runs.csv")
     assert list(df["run_id"]) == old_ids[:2] and list(df["R"]) == pytest.approx([0.37, 0.371])
+
+
+def test_a_key_added_at_the_value_of_before_leaves_the_id_as_it_was(tiny):
+    """``planner.mpc_worker = false`` is what the code did before the key: a run's id is the one
+    its config had without the key; the other value is another run."""
+    from benchmarks.config import config_digest
+
+    spec = tiny.runs()[0]
+    config = json.loads(json.dumps(spec.config))
+    assert config["planner"]["mpc_worker"] is False
+    del config["planner"]["mpc_worker"]
+    assert config_digest(config) == spec.run_id
+    config["planner"]["mpc_worker"] = True
+    assert config_digest(config) != spec.run_id
