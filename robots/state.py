@@ -105,13 +105,13 @@ class StateMap:
         self.nq = self.qpos_index.size
         self.nv = self.qvel_index.size
         # the gather that also reorders the quaternion wxyz -> xyzw
-        self._gather_q = self.qpos_index[[0, 1, 2, 4, 5, 6, 3, *range(7, self.nq)]]
+        self.gather_q = self.qpos_index[[0, 1, 2, 4, 5, 6, 3, *range(7, self.nq)]]
         self._R = np.zeros(9)
         self._lin = np.zeros(3)
 
     def to_pinocchio(self, qpos: np.ndarray, qvel: np.ndarray, q_out: np.ndarray, v_out: np.ndarray) -> None:
         """Write Pinocchio's (q, v) from MuJoCo's (qpos, qvel) into preallocated arrays."""
-        np.take(qpos, self._gather_q, out=q_out)
+        np.take(qpos, self.gather_q, out=q_out)
         np.take(qvel, self.qvel_index, out=v_out)
         mujoco.mju_quat2Mat(self._R, qpos[self.qpos_index[3:7]])
         mujoco.mju_mulMatTVec3(self._lin, self._R, v_out[0:3])

@@ -159,3 +159,31 @@ def test_contact_sensors_agree_with_the_contact_list():
     ep = Episode(load_config(None, ["scenario.duration=2.5", "controller.codegen=vm"]), hooks=[FromContactList()])
     ep.run()
     assert len(checked) == ep.n_ticks and all(checked)
+
+
+def test_the_compiled_reader_reads_what_the_numpy_reader_reads():
+    """The reader's one compiled call (read_state.c) against its numpy path, to the bit: (q, v) in
+    Pinocchio's conventions over a walk of the course (the base turning, so the velocity's rotation
+    matters), and the touchdown and wall flags on sensor values set by hand (a slot's normal at and
+    below 0.7, the wall touched or not)."""
+    from benchmarks.episode.reader import SimReader
+    from wbc.estimate import StateEstimate
+
+    obj = ObjectSpec()
+    scene = build_scene("course", obj, robot=Robot(object_side=obj.side))
+    compiled, numpy_path = SimReader(scene), SimReader(scene, compiled=False)
+    assert compiled._lib is not None
+    a, b = StateEstimate(scene.robot, None), StateEstimate(scene.robot, None)
+    m, d = scene.model, scene.data
+    rng = np.random.default_rng(0)
+    touch, wall = scene.touch_sensors, scene.wall_sensors
+    for k in range(300):
+        d.qvel[:] += rng.normal(scale=0.05, size=d.qvel.size)  # every velocity nonzero, the base spinning
+        mujoco.mj_step(m, d)
+        normals = d.sensordata[touch].reshape(4, -1, 4)
+        normals[..., 3] = rng.choice([0.0, 0.69999, 0.7, -0.8, 1.0], size=normals.shape[:2])
+        d.sensordata[wall] = rng.choice([0.0, 0.0, 2.5], size=wall.stop - wall.start)
+        compiled.read(a)
+        numpy_path.read(b)
+        assert np.array_equal(a.q, b.q) and np.array_equal(a.v, b.v)
+        assert np.array_equal(a.foot_contact, b.foot_contact) and compiled.wall == numpy_path.wall

@@ -3,24 +3,87 @@ the tray/object contact forces (:func:`tray_contact_forces`, for the run log).""
 
 from __future__ import annotations
 
+import ctypes
+from pathlib import Path
+
+import mujoco
 import numpy as np
 
+from robots.errors import WaiterError
 from robots.scenes import Scene
 from wbc.estimate import StateEstimate
 
+SOURCE = Path(__file__).with_name("read_state.c")
+SLOT_SIZE, NORMAL_Z = 4, 3
+"""A foot contact sensor's slot: 4 values, the contact normal's z the fourth."""
+
+
+class _Reader(ctypes.Structure):
+    """``wbc_reader`` of read_state.c: the arrays' addresses and the layout, made once."""
+
+    _fields_ = [(name, ctypes.c_void_p) for name in ("qpos", "qvel", "sensordata", "q", "v", "contact", "gather_q", "gather_v", "quat")] \
+        + [(name, ctypes.c_long) for name in ("nq", "nv", "touch_start", "feet", "slots", "slot_size", "normal_z", "wall_start", "wall_size")] \
+        + [("quat2mat", ctypes.c_void_p), ("mulmattvec3", ctypes.c_void_p)]
+
+
+_LIBRARY: ctypes.CDLL | None = None
+
+
+def _compiled_reader() -> ctypes.CDLL | None:
+    """read_state.c compiled (once, cached), or None without a C compiler or a usable cache."""
+    global _LIBRARY
+    if _LIBRARY is None:
+        from wbc.codegen import compile_source
+
+        try:
+            path, _, _ = compile_source(SOURCE, notice=False)
+        except WaiterError:
+            return None
+        lib = ctypes.CDLL(str(path))
+        lib.wbc_read_state.restype = ctypes.c_int
+        lib.wbc_read_state.argtypes = [ctypes.c_void_p]
+        _LIBRARY = lib
+    return _LIBRARY
+
+
+def _mujoco_function(name: str) -> int:
+    """The address of one of MuJoCo's C functions, from the library the mujoco package loaded."""
+    lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
+    return ctypes.cast(getattr(ctypes.CDLL(str(lib)), name), ctypes.c_void_p).value
+
 
 class SimReader:
-    """Reads the simulator's state into preallocated arrays (MuJoCo -> Pinocchio and log terms)."""
+    """Reads the simulator's state into preallocated arrays (MuJoCo -> Pinocchio and log terms):
+    in one compiled call over the arrays' addresses when a C compiler is there (read_state.c), else
+    in numpy (the same values)."""
 
-    def __init__(self, scene: Scene) -> None:
+    def __init__(self, scene: Scene, compiled: bool = True) -> None:
         self.scene = scene
         d = scene.data
         self.smap = scene.robot.state_map(scene.model)
         self._qpos, self._qvel = d.qpos, d.qvel  # MjData's arrays are fixed buffers: views stay valid
-        self._normal_z = d.sensordata[scene.touch_sensors].reshape(4, -1, 4)[:, :, 3]
+        self._normal_z = d.sensordata[scene.touch_sensors].reshape(4, -1, SLOT_SIZE)[:, :, NORMAL_Z]
         self._nz = np.zeros(self._normal_z.shape)
         self._wall_found = d.sensordata[scene.wall_sensors]
         self.wall = False
+        self._lib = _compiled_reader() if compiled else None
+        self._bound: tuple | None = None
+
+    def _bind(self, est: StateEstimate) -> ctypes.Structure:
+        """The compiled reader's arguments for ``est``'s arrays (made again for another estimate)."""
+        sm, d, touch, wall = self.smap, self.scene.data, self.scene.touch_sensors, self.scene.wall_sensors
+        for a, dtype in ((est.q, np.float64), (est.v, np.float64), (est.foot_contact, np.bool_)):
+            if a.dtype != dtype or not a.flags.c_contiguous:
+                raise ValueError("SimReader: the estimate's q, v and foot_contact must be contiguous float64, float64, bool")
+        keep = (np.ascontiguousarray(sm.gather_q, dtype=np.int64), np.ascontiguousarray(sm.qvel_index, dtype=np.int64),
+                np.ascontiguousarray(sm.qpos_index[3:7], dtype=np.int64))
+        addr = lambda a: a.ctypes.data  # noqa: E731
+        args = _Reader(addr(d.qpos), addr(d.qvel), addr(d.sensordata), addr(est.q), addr(est.v), addr(est.foot_contact),
+                       *(addr(a) for a in keep), sm.nq, sm.nv, touch.start, self._normal_z.shape[0], self._normal_z.shape[1],
+                       SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start,
+                       _mujoco_function("mju_quat2Mat"), _mujoco_function("mju_mulMatTVec3"))
+        self._bound = (est.q, est.v, est.foot_contact, args, keep)
+        return args
 
     def read(self, est: StateEstimate) -> None:
         """The robot's (q, v) and the simulator's foot contacts into ``est``; the wall flag into :attr:`wall`.
@@ -29,6 +92,11 @@ class SimReader:
         of vertical (bumping into a block's side is not a touchdown); both come from MuJoCo's contact
         sensors of the scene, evaluated with this step's collision detection.
         """
+        if self._lib is not None:
+            b = self._bound
+            args = b[3] if b is not None and b[0] is est.q and b[1] is est.v and b[2] is est.foot_contact else self._bind(est)
+            self.wall = bool(self._lib.wbc_read_state(ctypes.byref(args)))
+            return
         self.smap.to_pinocchio(self._qpos, self._qvel, est.q, est.v)
         np.abs(self._normal_z, out=self._nz)
         np.greater_equal(self._nz.max(axis=1), 0.7, out=est.foot_contact)  # an empty slot's normal is zero
