@@ -4,6 +4,8 @@ independent oracles (Pinocchio's own URDF parser; the blocks' own declarations).
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -39,6 +41,18 @@ def _urdf_model(desc):
     return model
 
 
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def _same_text_and_numbers(a: str, b: str, rel: float = 1e-12) -> bool:
+    """The same text with the same numbers to ``rel`` or 1e-12 (an inertia's rotation and the
+    offsets derived from it differ in their last digits between builds of numpy and Pinocchio)."""
+    if _NUMBER.split(a) != _NUMBER.split(b):
+        return False
+    x, y = _NUMBER.findall(a), _NUMBER.findall(b)
+    return len(x) == len(y) and all(math.isclose(float(u), float(v), rel_tol=rel, abs_tol=1e-12) for u, v in zip(x, y))
+
+
 @pytest.mark.parametrize("name", IMPORTED)
 def test_imported_mjcf_matches_pinocchio_urdf_model(name, tmp_path):
     pytest.importorskip("cmeel")
@@ -49,7 +63,7 @@ def test_imported_mjcf_matches_pinocchio_urdf_model(name, tmp_path):
         pytest.skip(f"example-robot-data is not installed ({exc})")
     path = tmp_path / f"{name}.xml"
     path.write_text(convert(urdf, opts))
-    assert path.read_text() == desc.model.read_text(), "the shipped MJCF is not what the import writes today"
+    assert _same_text_and_numbers(path.read_text(), desc.model.read_text()), "the shipped MJCF is not what the import writes today"
     mj = pin.buildModelFromMJCF(str(path))
     ref = _urdf_model(desc)
     assert pin.computeTotalMass(mj) == pytest.approx(pin.computeTotalMass(ref), abs=1e-12)
