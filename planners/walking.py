@@ -214,16 +214,20 @@ class WalkingPlanner(Planner):
         ground = float(estimate.feet[down, 2].mean()) if down.any() else float(estimate.feet[:, 2].min())
         stance = np.ones((N, 4), dtype=bool)
         feet = np.repeat(estimate.feet[None, :, :2], N, axis=0)
+        later = []  # (foot, knots after its touchdown, its mid-stance time)
         for i, lift, land in self.gait.forecast(t, starts[-1] + h):
             stance[(starts >= lift) & (starts < land), i] = False
-            landed = starts >= land
-            if not landed.any():
+            if land > starts[-1]:  # it lands after the last knot
                 continue
+            landed = starts >= land
             if lift <= t:  # swinging now: its foothold is tabulated
                 feet[landed, i] = self._targets[i, :2]
-            else:  # a later swing, predicted at the reference CoM of its mid-stance (predicted from
-                # the last plan instead, the default course slips more: results/README.md, planners)
-                com = REFERENCES.columns(self._rows(np.array([land + self.gait.stance_s / 2.0])), "com_ref")[0, 0, :2]
+            else:
+                later.append((i, landed, land + self.gait.stance_s / 2.0))
+        if later:  # a later swing, predicted at the reference CoM of its mid-stance (predicted from
+            # the last plan instead, the default course slips more: results/README.md, planners)
+            coms = REFERENCES.columns(self._rows(np.array([mid for _, _, mid in later])), "com_ref")[:, 0, :2]
+            for (i, landed, _), com in zip(later, coms):
                 feet[landed, i] = com + self.nominal[i, :2]
         com_now, com_end = REFERENCES.columns(now, "com_ref"), REFERENCES.columns(ends, "com_ref")
         obj_now = REFERENCES.columns(now, "obj_ref")
