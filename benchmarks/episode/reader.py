@@ -26,30 +26,28 @@ class _Reader(ctypes.Structure):
         + [("quat2mat", ctypes.c_void_p), ("mulmattvec3", ctypes.c_void_p)]
 
 
-_LIBRARY: ctypes.CDLL | None = None
+_COMPILED: tuple | None = None
 
 
-def _compiled_reader() -> ctypes.CDLL | None:
-    """read_state.c compiled (once, cached), or None without a C compiler or a usable cache."""
-    global _LIBRARY
-    if _LIBRARY is None:
+def _compiled_reader() -> tuple | None:
+    """read_state.c compiled (once, cached) and the addresses of MuJoCo's two functions it calls, or
+    None without a C compiler, a usable cache or MuJoCo's shared library (the reader then uses numpy)."""
+    global _COMPILED
+    if _COMPILED is None:
         from wbc.codegen import compile_source
 
         try:
             path, _, _ = compile_source(SOURCE, notice=False)
-        except WaiterError:
+            lib = ctypes.CDLL(str(path))
+            found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
+            mj = ctypes.CDLL(str(found[0]))
+            functions = tuple(ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in ("mju_quat2Mat", "mju_mulMatTVec3"))
+        except (WaiterError, OSError, IndexError, AttributeError):
             return None
-        lib = ctypes.CDLL(str(path))
         lib.wbc_read_state.restype = ctypes.c_int
         lib.wbc_read_state.argtypes = [ctypes.c_void_p]
-        _LIBRARY = lib
-    return _LIBRARY
-
-
-def _mujoco_function(name: str) -> int:
-    """The address of one of MuJoCo's C functions, from the library the mujoco package loaded."""
-    lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
-    return ctypes.cast(getattr(ctypes.CDLL(str(lib)), name), ctypes.c_void_p).value
+        _COMPILED = (lib, *functions)
+    return _COMPILED
 
 
 class SimReader:
@@ -66,7 +64,8 @@ class SimReader:
         self._nz = np.zeros(self._normal_z.shape)
         self._wall_found = d.sensordata[scene.wall_sensors]
         self.wall = False
-        self._lib = _compiled_reader() if compiled else None
+        compiled_io = _compiled_reader() if compiled else None
+        self._lib, self._mujoco = (compiled_io[0], compiled_io[1:]) if compiled_io else (None, ())
         self._bound: tuple | None = None
 
     def _bind(self, est: StateEstimate) -> ctypes.Structure:
@@ -80,8 +79,7 @@ class SimReader:
         addr = lambda a: a.ctypes.data  # noqa: E731
         args = _Reader(addr(d.qpos), addr(d.qvel), addr(d.sensordata), addr(est.q), addr(est.v), addr(est.foot_contact),
                        *(addr(a) for a in keep), sm.nq, sm.nv, touch.start, self._normal_z.shape[0], self._normal_z.shape[1],
-                       SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start,
-                       _mujoco_function("mju_quat2Mat"), _mujoco_function("mju_mulMatTVec3"))
+                       SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start, *self._mujoco)
         self._bound = (est.q, est.v, est.foot_contact, args, keep)
         return args
 
