@@ -34,7 +34,7 @@ def _compiled_reader() -> tuple | None:
     None without a C compiler, a usable cache or MuJoCo's shared library (the reader then uses numpy)."""
     global _COMPILED
     if _COMPILED is None:
-        from wbc.codegen import compile_source
+        from wbc.codegen import CompileError, compile_source
 
         try:
             path, _, _ = compile_source(SOURCE, notice=False)
@@ -42,7 +42,7 @@ def _compiled_reader() -> tuple | None:
             found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
             mj = ctypes.CDLL(str(found[0]))
             functions = tuple(ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in ("mju_quat2Mat", "mju_mulMatTVec3"))
-        except (WaiterError, OSError, IndexError, AttributeError):
+        except (CompileError, WaiterError, OSError, IndexError, AttributeError):
             return None
         lib.wbc_read_state.restype = ctypes.c_int
         lib.wbc_read_state.argtypes = [ctypes.c_void_p]
