@@ -44,6 +44,8 @@ class TrotScheduler:
         self._touchdown = [-np.inf] * 4
         self._waiting = [False] * 4
         self.contact = ContactState(np.ones(4, dtype=bool), np.full(4, f_min))
+        self.stance_flags = [True] * 4
+        """This tick's :attr:`ContactState.stance` as a list of bools (a new list each tick)."""
         self.early_touchdowns = 0
         self.late_touchdowns = 0
 
@@ -97,7 +99,7 @@ class TrotScheduler:
             self.swing_pair = pair = PAIRS[self.step_index % 2]
             self.swing_start = t
         up = [i for i in pair if td[i] < self.swing_start] if pair is not None else []
-        f_min, f_span = self.f_min, self.f_peak - self.f_min
+        f_min, f_span, ramp_s, unload_s = self.f_min, self.f_peak - self.f_min, self.ramp_s, self.unload_s
         lo, hi, stance = [0.0] * 4, [np.inf] * 4, [True] * 4
         for i in range(4):
             if i in up:
@@ -111,9 +113,10 @@ class TrotScheduler:
                 waiting[i] = True
                 td[i] = t
             since = t - td[i]
-            lo[i] = f_min * min(max(since / self.ramp_s, 0.0), 1.0)
-            if since < self.unload_s:
-                hi[i] = f_min + f_span * max(since / self.unload_s, 0.0)
+            ramped = since / ramp_s  # the ramps clipped to [0, 1] in comparisons (no calls)
+            lo[i] = f_min if ramped >= 1.0 else f_min * (ramped if ramped > 0.0 else 0.0)
+            if since < unload_s:
+                hi[i] = f_min + f_span * (since / unload_s if since > 0.0 else 0.0)
         if pair is None and self.start_s <= t < self.stop_s:
             to_lift = self._phase_start + self.stance_s - t
             scale = min(max(to_lift / self.ramp_s, 0.0), 1.0)
@@ -123,6 +126,6 @@ class TrotScheduler:
                 if unload < 1.0:
                     hi[i] = min(hi[i], f_min + f_span * unload)
         c = self.contact
-        c.stance[:] = stance
+        c.stance[:] = self.stance_flags = stance
         c.force_bounds[:] = lo + hi
         return c

@@ -6,7 +6,7 @@ import numpy as np
 
 from robots.state import matrix_to_quat_wxyz, quat_wxyz_to_matrix
 from wbc.estimate import StateEstimate
-from wbc.references import REFERENCES, TIME_ONLY, ContactState, References
+from wbc.references import N_FEET, REFERENCES, TIME_ONLY, ContactState, References
 
 from .base import Planner
 from .com_mpc import ComMPC
@@ -75,10 +75,12 @@ class WalkingPlanner(Planner):
         self.terrain = terrain
         self.planning_time_s = trajectory.planning_time_s
         self.refs = References()
+        self._feet = self.refs.vector[REFERENCES.span("foot_pos_ref", "foot_acc_ref")].reshape(3, N_FEET, 3)
+        """The feet's references as one view (position, velocity, acceleration; foot; xyz)."""
         self._swing_key: tuple | None = None
-        self._swing_tab: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._swing_tab: dict[int, np.ndarray] = {}  # foot -> its swing's (tick, pos/vel/acc, xyz) rows
         self._times: SwingTimes | None = None
-        self._stance_prev = np.ones(4, dtype=bool)
+        self._stance_prev = [True] * N_FEET
         self.gait_timing = None
         """The trot's timing as fitted to the speed (planners.gait_limits.GaitTiming), when known."""
         self.mpc = com_mpc
@@ -170,8 +172,8 @@ class WalkingPlanner(Planner):
                 target[:2], ground = chosen[row]
                 target[2] = ground + self.foot_z0
             self._targets[i] = target
-            self._swing_tab[i] = swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s, times.ts,
-                                                  times=times)
+            self._swing_tab[i] = np.stack(swing_trajectory(estimate.feet[i].copy(), target, self.step_height, g.swing_s,
+                                                           times.ts, times=times), axis=1)
         self._swing_key = (pair, start)
 
     def _swing_times(self, swing_s: float, samples: int) -> SwingTimes:
@@ -253,25 +255,26 @@ class WalkingPlanner(Planner):
         r = self.refs
         k = int(round(t / self.dt))
         r.vector[:TABLE_COLUMNS] = self.table[min(k, len(self.table) - 1)]
-        contact = self.gait.update(t, estimate.foot_contact)
-        pair = self.gait.swing_pair
+        gait = self.gait
+        contact = gait.update(t, estimate.foot_contact)
+        stance = gait.stance_flags
+        pair = gait.swing_pair
         if pair is not None:
-            if self._swing_key != (pair, self.gait.swing_start):
-                self._start_swing(estimate, pair, self.gait.swing_start)
-            j = int(round((t - self.gait.swing_start) / self.dt))
+            if self._swing_key != (pair, gait.swing_start):
+                self._start_swing(estimate, pair, gait.swing_start)
+            j = int(round((t - gait.swing_start) / self.dt))
             for i in pair:
-                if not contact.stance[i]:
-                    pos, vel, acc = self._swing_tab[i]
-                    j_i = min(j, len(pos) - 1)
-                    r.foot_pos[i], r.foot_vel[i], r.foot_acc[i] = pos[j_i], vel[j_i], acc[j_i]
-        landed = contact.stance & ~self._stance_prev
-        if landed.any():  # a stance foot's reference is where it stands, at rest
+                if not stance[i]:
+                    tab = self._swing_tab[i]
+                    self._feet[:, i] = tab[min(j, len(tab) - 1)]
+        prev, self._stance_prev = self._stance_prev, stance
+        if stance != prev and any(s and not p for s, p in zip(stance, prev)):
+            landed = contact.stance & ~np.array(prev)  # a stance foot's reference is where it stands, at rest
             r.foot_pos[landed] = estimate.feet[landed]
             r.foot_vel[landed] = 0.0
             r.foot_acc[landed] = 0.0
             miss = estimate.feet[landed, :2] - self._targets[landed, :2]  # a foot lands only after a swing
             self.touchdown_errors.extend(np.hypot(miss[:, 0], miss[:, 1]).tolist())
-        self._stance_prev[:] = contact.stance
         if self.mpc is not None:
             last = self._replan_t if self._mpc_in_worker else (self._plan[0] if self._plan is not None else None)
             if last is None or t - last >= 1.0 / self.mpc.opt.rate_hz - 0.5 * self.dt:
