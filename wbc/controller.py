@@ -58,6 +58,12 @@ from .tasks import (
 )
 
 
+def _split(flat: np.ndarray, f: ca.Function) -> list[np.ndarray]:
+    """``flat`` cut into consecutive views, one of each output of ``f`` (its nonzeros)."""
+    ends = np.cumsum([f.nnz_out(i) for i in range(f.n_out())])
+    return [flat[a:b] for a, b in zip([0, *ends[:-1]], ends)]
+
+
 @dataclass
 class ControlOutput:
     """One tick's result: torques (Pinocchio joint order), whether the QP was solved and how, the
@@ -162,7 +168,10 @@ class WholeBodyController:
                 builder.hessian_sparsity(), self.compiled.output_buffer("lba").size,
                 {k: self.compiled.output_buffer(k) for k in ("H", "g", "A", "lba", "uba", "lbz", "ubz")}, self._x_new,
                 opts.get("primal_tol"), opts.get("iter_limit", profile(cfg.solver_settings).max_iter))
-        self.post = BufferedFunction(self.post_function, mode, inputs=[self.terms.vector, p, self._x], background=True)
+        f = self.post_function
+        self._post_flat = np.zeros(sum(f.nnz_out(i) for i in range(f.n_out())))  # every output, one after another
+        self.post = BufferedFunction(f, mode, inputs=[self.terms.vector, p, self._x], outputs=_split(self._post_flat, f),
+                                     background=True)
         self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
         self._p_refs = self.params.span(REFERENCES)
@@ -218,8 +227,11 @@ class WholeBodyController:
         if self.fused:
             self._x_out, self._violation = o["x"], o["violation"]
             applied = {k: o[k] for k in self._post_out}
-        else:
-            applied = {k: np.zeros_like(v) for k, v in self._post_out.items()}
+            self._copies = [(applied[k], v) for k, v in self._post_out.items()]
+        else:  # laid out as the post function's outputs: applying a solution is one copy
+            flat = np.zeros_like(self._post_flat)
+            applied = dict(zip(self.post.names_out, _split(flat, self.post_function)))
+            self._copies = [(flat, self._post_flat)]
         self._applied = applied
         self.tau = applied["tau"]
         self.tray_forces = applied["tray_forces_x"].reshape(4, 3)
@@ -328,8 +340,8 @@ class WholeBodyController:
     def _apply_solution(self) -> None:
         """Torques, forces and the observer's next state at the solution in ``self._x`` (the post function)."""
         self.post()
-        for k, v in self._post_out.items():
-            self._applied[k][:] = v
+        for applied, computed in self._copies:
+            applied[:] = computed
         if self._obs_int is not None:
             self._obs_int[:] = self._post_out["obs_int_next"]
 
