@@ -8,8 +8,9 @@ import numpy as np
 class SwingTimes:
     """What :func:`swing_trajectory` computes from the swing's length ``T`` and the sample times
     ``ts`` alone (the smoothstep's polynomials, the powers of the time into each half, which samples
-    are before, in the lift and past the end): a planner whose swings share their length and
-    sample times makes it once, and each swing is then a few array operations (the same values)."""
+    are before, in the lift, in the lowering and past the end): a planner whose swings share their
+    length and sample times makes it once, and each swing is then a few array operations (the same
+    values). Sorted times (a planner's ticks) select those parts as slices, others as masks."""
 
     def __init__(self, T: float, ts: np.ndarray) -> None:
         ts = np.asarray(ts, float)
@@ -18,13 +19,19 @@ class SwingTimes:
         tc = np.clip(ts, 0.0, T)
         x = (tc / T)[:, None]
         self.smooth = (10 * x**3 - 15 * x**4 + 6 * x**5, 30 * x**2 - 60 * x**3 + 30 * x**4, 60 * x - 180 * x**2 + 120 * x**3)
-        self.lift = (tc, tc**2, tc**3)
-        down = tc - h
-        self.lower = (down, down**2, down**3)
-        self.up = tc < h
-        self.before = ts <= 0.0
-        self.late = ts > T
-        self.late_s = ts[self.late] - T
+        up, before, late = tc < h, ts <= 0.0, ts > T
+        if ts.size < 2 or bool(np.all(ts[1:] >= ts[:-1])):  # sorted: each part is a run of samples
+            n = ts.size
+            first_down, last_before, first_late = int(up.sum()), int(before.sum()), n - int(late.sum())
+            up, before, late = slice(0, first_down), slice(0, last_before), slice(first_late, n)
+            down = slice(first_down, n)
+        else:
+            down = ~up
+        self.up, self.down, self.before, self.late = up, down, before, late
+        lift, lower = tc[up], tc[down] - h
+        self.lift = (lift, lift**2, lift**3)
+        self.lower = (lower, lower**2, lower**3)
+        self.late_s = ts[late] - T
 
     def matches(self, T: float, ts: np.ndarray) -> bool:
         return T == self.T and (ts is self.ts or (ts.shape == self.ts.shape and bool(np.array_equal(ts, self.ts))))
@@ -39,6 +46,34 @@ def _cubic_rest_to_rest(z0: float, z1: float, T: float, s: tuple[np.ndarray, np.
     return z0 + a2 * s2 + a3 * s3, 2 * a2 * s1 + 3 * a3 * s2, 2 * a2 + 6 * a3 * s1
 
 
+def swing_table(start: np.ndarray, end: np.ndarray, height: float, T: float, ts: np.ndarray,
+                descent_speed: float = 0.2, times: SwingTimes | None = None) -> np.ndarray:
+    """:func:`swing_trajectory` as one array, len(ts) x 3 x 3: (sample, position / velocity /
+    acceleration, xyz), a planner's table of the swing's rows."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    ts = np.asarray(ts, float)
+    if times is None or not times.matches(T, ts):
+        times = SwingTimes(T, ts)
+    tab = np.empty((times.ts.size, 3, 3))
+    apex = max(start[2], end[2]) + height
+    d = end[:2] - start[:2]
+    b0, b1, b2 = times.smooth
+    tab[:, 0, :2] = start[:2] + d * b0
+    tab[:, 1, :2] = d * b1 / T
+    tab[:, 2, :2] = d * b2 / T**2
+    up, down = times.up, times.down
+    tab[up, 0, 2], tab[up, 1, 2], tab[up, 2, 2] = _cubic_rest_to_rest(start[2], apex, times.h, times.lift)
+    tab[down, 0, 2], tab[down, 1, 2], tab[down, 2, 2] = _cubic_rest_to_rest(apex, end[2], times.h, times.lower)
+    before, late = times.before, times.late
+    tab[before, 0], tab[before, 1:] = start, 0.0
+    if times.late_s.size:
+        tab[late, 0] = end
+        tab[late, 0, 2] -= descent_speed * times.late_s
+        tab[late, 1] = [0.0, 0.0, -descent_speed]
+        tab[late, 2] = 0.0
+    return tab
+
+
 def swing_trajectory(start: np.ndarray, end: np.ndarray, height: float, T: float, ts: np.ndarray,
                      descent_speed: float = 0.2, times: SwingTimes | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Foot positions, velocities and accelerations (each len(ts) x 3) at the times ``ts`` of a swing
@@ -51,32 +86,8 @@ def swing_trajectory(start: np.ndarray, end: np.ndarray, height: float, T: float
     Before 0 the foot is at ``start``; past T (a late touchdown) it keeps descending at
     ``descent_speed`` below ``end``.
     """
-    start, end = np.asarray(start, float), np.asarray(end, float)
-    ts = np.asarray(ts, float)
-    if times is None or not times.matches(T, ts):
-        times = SwingTimes(T, ts)
-    n = times.ts.size
-    apex = max(start[2], end[2]) + height
-    d = end[:2] - start[:2]
-    b0, b1, b2 = times.smooth
-    pos = np.empty((n, 3))
-    vel = np.zeros((n, 3))
-    acc = np.zeros((n, 3))
-    pos[:, :2] = start[:2] + d * b0
-    vel[:, :2] = d * b1 / T
-    acc[:, :2] = d * b2 / T**2
-    up = times.up
-    zu, vu, au = _cubic_rest_to_rest(start[2], apex, times.h, times.lift)
-    zd, vd, ad = _cubic_rest_to_rest(apex, end[2], times.h, times.lower)
-    pos[:, 2], vel[:, 2], acc[:, 2] = np.where(up, zu, zd), np.where(up, vu, vd), np.where(up, au, ad)
-    before, late = times.before, times.late
-    pos[before], vel[before], acc[before] = start, 0.0, 0.0
-    if times.late_s.size:
-        pos[late] = end
-        pos[late, 2] -= descent_speed * times.late_s
-        vel[late] = [0.0, 0.0, -descent_speed]
-        acc[late] = 0.0
-    return pos, vel, acc
+    tab = swing_table(start, end, height, T, ts, descent_speed, times)
+    return tab[:, 0], tab[:, 1], tab[:, 2]
 
 
 def swing_reference(start: np.ndarray, end: np.ndarray, height: float, T: float, t: float, descent_speed: float = 0.2):

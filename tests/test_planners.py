@@ -5,7 +5,7 @@ import pytest
 
 from planners.gait import TrotScheduler
 from planners.object_path import allowed_height, plan_object_path
-from planners.swing import SwingTimes, swing_reference, swing_trajectory
+from planners.swing import SwingTimes, swing_reference, swing_table, swing_trajectory
 from robots import ParameterError, UnknownNameError, paper_course
 from robots.course import Course
 
@@ -116,6 +116,19 @@ def test_a_swing_from_shared_sample_times_is_the_same_swing():
         assert all(np.array_equal(a, b) for a, b in zip(alone, shared))
     other = swing_trajectory(start, end, 0.05, 0.1, ts, times=times)  # another length: not the shared times
     assert np.array_equal(other[0], swing_trajectory(start, end, 0.05, 0.1, ts.copy())[0])
+
+
+def test_a_swing_at_unsorted_times_is_the_same_swing_sample_by_sample():
+    """Sorted sample times pick the swing's parts (before, lift, lowering, late) as runs of samples;
+    the same times in any order give every sample its value to the bit."""
+    rng = np.random.default_rng(4)
+    T, ts = 0.115, np.arange(-3, 180) * DT
+    order = rng.permutation(ts.size)
+    start, end = np.array([0.1, 0.2, 0.02]), np.array([0.15, 0.12, -0.01])
+    tab = swing_table(start, end, 0.05, T, ts)
+    assert isinstance(SwingTimes(T, ts).up, slice) and not isinstance(SwingTimes(T, ts[order]).up, slice)
+    assert np.array_equal(swing_table(start, end, 0.05, T, ts[order]), tab[order])
+    assert np.array_equal(np.stack(swing_trajectory(start, end, 0.05, T, ts), axis=1), tab)
 
 
 def test_one_time_sample_of_the_object_reference_is_the_vectorised_one():
