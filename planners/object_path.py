@@ -193,8 +193,8 @@ class ObjectTrajectory:
     def sample_one(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`sample_at` at the one time ``t`` ((1, 3) arrays, the same values), in scalar
         arithmetic where the profile allows it (a swing's start asks for one time, in a tick)."""
-        at = getattr(self.z_of_s, "at", None)
-        if type(self).sample_at is not ObjectTrajectory.sample_at or at is None:
+        at = getattr(self.z_of_s, "at", None) if type(self).sample_at is ObjectTrajectory.sample_at else None
+        if at is None:  # another trajectory (the OCP's), or a height profile without a scalar form
             return self.sample_at([t])
         s, sd, sdd = self.law.at(t)
         z, z1, z2 = at(s)

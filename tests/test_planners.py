@@ -5,6 +5,7 @@ import pytest
 
 from planners.gait import TrotScheduler
 from planners.object_path import allowed_height, plan_object_path
+from planners.ocp import OCPTrajectory
 from planners.swing import SwingTimes, swing_reference, swing_table, swing_trajectory
 from robots import ParameterError, UnknownNameError, paper_course
 from robots.course import Course
@@ -139,6 +140,15 @@ def test_one_time_sample_of_the_object_reference_is_the_vectorised_one():
     ts = np.concatenate([np.linspace(-0.5, traj.duration + 0.5, 3001),
                          [law.t0, law.t0 + law.Tr, law.t0 + law.Tr + law.cruise, law.t0 + 2 * law.Tr + law.cruise]])
     for t in ts:
+        assert all(np.array_equal(a, b) for a, b in zip(traj.sample_at([t]), traj.sample_one(t)))
+
+
+def test_one_time_sample_of_an_optimised_trajectory_is_its_own_sample():
+    """A trajectory with a sampler of its own (the OCP's piecewise cubics) answers ``sample_one``
+    with that sampler: what a walking planner's swing start asks of ``planner.name = ocp``."""
+    rng = np.random.default_rng(5)
+    traj = OCPTrajectory(0.5, 0.1, rng.normal(size=(31, 15)), rng.normal(size=(30, 5)), {"planning_time_s": 0.0})
+    for t in (0.0, 0.5, 0.73, 2.0, 3.5, 4.0):
         assert all(np.array_equal(a, b) for a, b in zip(traj.sample_at([t]), traj.sample_one(t)))
 
 
