@@ -216,21 +216,23 @@ class WalkingPlanner(Planner):
         ground = float(estimate.feet[down, 2].mean()) if down.any() else float(estimate.feet[:, 2].min())
         stance = np.ones((N, 4), dtype=bool)
         feet = np.repeat(estimate.feet[None, :, :2], N, axis=0)
-        later = []  # (foot, knots after its touchdown, its mid-stance time)
-        for i, lift, land in self.gait.forecast(t, starts[-1] + h):
-            stance[(starts >= lift) & (starts < land), i] = False
+        later = []  # (foot, its first knot after touchdown, its mid-stance time)
+        swings = self.gait.forecast(t, starts[-1] + h)
+        # the first knot at or after each lift-off and touchdown (the knots' times are sorted)
+        edges = np.searchsorted(starts, [x for _, lift, land in swings for x in (lift, land)]).tolist() if swings else []
+        for (i, lift, land), first_up, first_down in zip(swings, edges[::2], edges[1::2]):
+            stance[first_up:first_down, i] = False
             if land > starts[-1]:  # it lands after the last knot
                 continue
-            landed = starts >= land
             if lift <= t:  # swinging now: its foothold is tabulated
-                feet[landed, i] = self._targets[i, :2]
+                feet[first_down:, i] = self._targets[i, :2]
             else:
-                later.append((i, landed, land + self.gait.stance_s / 2.0))
+                later.append((i, first_down, land + self.gait.stance_s / 2.0))
         if later:  # a later swing, predicted at the reference CoM of its mid-stance (predicted from
             # the last plan instead, the default course slips more: results/README.md, planners)
             coms = REFERENCES.columns(self._rows(np.array([mid for _, _, mid in later])), "com_ref")[:, 0, :2]
-            for (i, landed, _), com in zip(later, coms):
-                feet[landed, i] = com + self.nominal[i, :2]
+            for (i, first_down, _), com in zip(later, coms):
+                feet[first_down:, i] = com + self.nominal[i, :2]
         com_now, com_end = REFERENCES.columns(now, "com_ref"), REFERENCES.columns(ends, "com_ref")
         obj_now = REFERENCES.columns(now, "obj_ref")
         obj = np.column_stack([obj_now[:, 0, :2], obj_now[:, 0, 2] - ground])
