@@ -156,6 +156,30 @@ def test_every_documented_command_is_run_or_says_why_not():
     assert {c.source.split(":")[0] for c in run} >= {"README.md", "docs/usage.md", "docs/campaigns.md", "docs/robots.md"}
 
 
+def _anchor(heading: str) -> str:
+    """A heading's anchor as GitHub makes it: lower case, punctuation dropped, spaces as hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def test_every_relative_link_of_the_docs_resolves():
+    """A link in README.md, docs/ or results/README.md to a file of the repository names one that
+    exists, and a ``#section`` of a Markdown file one of its headings (a moved file or a renamed
+    section fails here, not in a reader's browser)."""
+    broken = []
+    for doc in [*DOCS, ROOT / "results" / "README.md"]:
+        for target, section in re.findall(r"\]\(([^)\s#]*)(?:#([^)\s]*))?\)", doc.read_text()):
+            if target.startswith(("http://", "https://", "mailto:")):
+                continue
+            path = (doc.parent / target).resolve() if target else doc
+            if not path.exists():
+                broken.append(f"{doc.relative_to(ROOT)}: {target}")
+            elif section and path.suffix == ".md":
+                headings = {_anchor(h) for h in re.findall(r"^#+ (.+)$", path.read_text(), flags=re.M)}
+                if section not in headings:
+                    broken.append(f"{doc.relative_to(ROOT)}: {target}#{section}")
+    assert not broken, "links to nothing: " + "; ".join(broken)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("cmd", [c for c in COMMANDS if not c.not_run], ids=lambda c: c.source)
 def test_a_documented_command_runs(cmd: Command, scratch: Path):
