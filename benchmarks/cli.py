@@ -357,6 +357,7 @@ EXAMPLES = {
     "latency": ["waiter latency --solvers daqp,clarabel --scenes walk,course --seconds 4",
                 "waiter latency --scenes course --seconds 2 --replay 6 --out latency.md   # + terms and controller.step alone",
                 "waiter latency --set planner.com=mpc --scenes course"],
+    "phases": ["waiter phases", "waiter phases --set planner.com=mpc --seconds 10 --repeat 3 --out phases.md"],
     "qp-reduction": ["waiter qp-reduction --scenes walk,course --seconds 3 --out reduction.md"],
     "hard-case": ["waiter hard-case --out build/hard_case --set object.friction=0.4 --set planner.speed=0.3"],
     "qpbenchmark": ["waiter campaign quick --export-qps 5 --out runs/quick && waiter qpbenchmark runs/quick/qps",

@@ -125,3 +125,27 @@ def test_the_loop_stops_on_a_drop_as_the_status_defines_it():
     ep, s = _run_with(flipper, [], 3.0)
     assert not s["fell"]
     _stop_and_status_agree(ep, s, "drop")
+
+
+def test_the_loop_breakdown_times_every_part_once_per_tick_within_the_loop_wall_time():
+    """`waiter phases`: each part of the tick timed once a tick (the simulator's step and the
+    stepper's rows once per step, mj_step1 and the read once per state: the first tick's and one per
+    step), every time non-negative, the parts together inside the loop's wall time; the episode is
+    the one `waiter run` runs (the same log as without the timers)."""
+    from benchmarks.measure.loop_phases import PARTS, measure, table
+
+    cfg = load_config(None, ["scenario.name=stand", "scenario.duration=0.3"])
+    out = measure(cfg)
+    n, parts = out["ticks"], out["parts"]
+    assert n == 300 and out["status"] == "success" and set(parts) == set(PARTS)
+    for name in ("mj_step2 + substeps", "estimate (noise + robot terms)", "planner", "controller.step", "run log row", "stop rule"):
+        assert parts[name].size == n, name
+    for name in ("mj_step1", "state read", "stepper: log rows + call"):
+        assert parts[name].size == n + 1, name
+    assert all(np.all(parts[name] > -1e-6) for name in PARTS)
+    assert parts["pushes + hooks"].size == 0  # no push configured, no hook
+    assert sum(float(x.sum()) for x in parts.values()) < out["wall_s"]
+    assert parts["controller.step"].sum() > parts["run log row"].sum()
+    assert "| controller.step |" in table(out)
+    plain = run_episode(cfg, keep_log=True).log
+    assert all(np.array_equal(plain[k], out["log"][k]) for k in ("tau", "qp_status", "object_pos", "feet_pos"))

@@ -162,7 +162,7 @@ def test_contact_sensors_agree_with_the_contact_list():
 
 
 def test_the_compiled_reader_reads_what_the_numpy_reader_reads():
-    """The reader's one compiled call (read_state.c) against its numpy path, to the bit: (q, v) in
+    """The reader's one compiled call (sim_io.c) against its numpy path, to the bit: (q, v) in
     Pinocchio's conventions over a walk of the course (the base turning, so the velocity's rotation
     matters), and the touchdown and wall flags on sensor values set by hand (a slot's normal at and
     below 0.7, the wall touched or not)."""
@@ -187,3 +187,37 @@ def test_the_compiled_reader_reads_what_the_numpy_reader_reads():
         numpy_path.read(b)
         assert np.array_equal(a.q, b.q) and np.array_equal(a.v, b.v)
         assert np.array_equal(a.foot_contact, b.foot_contact) and compiled.wall == numpy_path.wall
+
+
+def test_the_compiled_step_between_ticks_is_the_python_step_to_the_bit():
+    """The stepper's one call per tick (sim_io.c: the rest of MuJoCo's step, the log's rows, the next
+    mj_step1 and the state read) against the bindings' calls and numpy's copies: every row of the run
+    log the same over a second of the course with a push at the trunk (the pushes are applied between
+    the two calls); and the log written before and after each step is the state it claims (the
+    simulator's qpos of row k + 1 is where the step of tick k ended)."""
+    from benchmarks.config import load_config
+    from benchmarks.episode.loop import Episode
+    from benchmarks.episode.reader import SimReader
+    from benchmarks.episode.stepper import SimStepper
+
+    keys = ["scenario.duration=1.0", "sim.push_start=0.3", "sim.push_duration=0.2", "sim.push_force=[40.0, 20.0, 0.0]"]
+    logs = []
+    for compiled in (True, False):
+        ep = Episode(load_config(None, keys))
+        if not compiled:
+            ep.reader = SimReader(ep.scene, compiled=False)
+            ep.stepper = SimStepper(ep.reader, ep.log, ep.estimate, ep.substeps, compiled=False)
+        assert ep.stepper.compiled is compiled
+        ends = []
+        for k in range(ep.n_ticks):
+            ep.tick(k)
+            ends.append(ep.d.qpos.copy())
+        logs.append(ep.log.arrays())
+        qpos = ep.log.data["qpos"][: ep.n_ticks]
+        assert np.array_equal(qpos[1:], np.array(ends[:-1]))
+    a, b = logs
+    assert a.keys() == b.keys()
+    for key in a:
+        if not key.endswith("_us"):
+            assert np.array_equal(a[key], b[key]), key
+    assert not np.any(a["qp_status"]) and np.ptp(a["object_acc"][:, 2]) > 0

@@ -12,7 +12,6 @@ import sys
 import time
 from typing import TYPE_CHECKING
 
-import mujoco
 import numpy as np
 
 from planners import SETTLE_S, Planner, make_planner
@@ -27,6 +26,7 @@ from .metrics import compute_metrics
 from .perturb import Perturbations
 from .reader import SimReader
 from .recorder import TIMINGS, RunLog, save_log
+from .stepper import SimStepper
 from .stop import StopRule, tilt_angle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -119,7 +119,11 @@ class Episode:
         duration = cfg.scenario.duration or (self.planner.duration + SETTLE_S if self.planner.duration else STAND_DURATION_S)
         self.n_ticks = max(1, int(round(duration / self.dt)))
         self.log = RunLog(self.n_ticks, scene, robot.nq, robot.nv)
+        self.stepper = SimStepper(self.reader, self.log, self.estimate, self.substeps)
+        self._prepared = -1  # the tick whose start the stepper has made
         self.stop = StopRule(obj.side, cfg.scenario.name)
+        D = self.log.data
+        self._stop_rows = (D["qpos"], D["tray_mat"].reshape(-1, 3, 3), D["tray_pos"], D["wall_contact"])
         self._pushes = self._push_schedule()
         self.planner.reset(self.estimate)
         self.controller.reset(self.estimate)
@@ -154,12 +158,16 @@ class Episode:
 
     # ---------------------------------------------------------------------------------------------
     def tick(self, k: int) -> None:
-        """Control tick k: read the state, update the estimate, plan, control, actuate, step, record."""
-        m, d, est = self.m, self.d, self.estimate
+        """Control tick k: read the state, update the estimate, plan, control, actuate, step, record.
+
+        The simulator's parts are the stepper's (:mod:`.stepper`): the end of tick k (the step) and
+        the start of tick k + 1 (``mj_step1``, the state read, its log row) are one call, so tick k
+        begins with its state already read; ``tick_us`` and ``estimate_us`` count that read."""
+        d, est, stepper = self.d, self.estimate, self.stepper
         t = k * self.dt
-        mujoco.mj_step1(m, d)  # kinematics and contacts of the current state (the log is consistent)
+        if self._prepared != k:  # the first tick, or ticks not run in order
+            stepper.prepare(k)
         t0 = time.perf_counter()
-        self.reader.read(est)
         self.perturb.measure(est.q, est.v)
         est.t = t
         est.update()
@@ -169,17 +177,18 @@ class Episode:
         out = self.controller.step(est, refs, contact)
         d.ctrl[self.reader.smap.ctrl_index] = self.perturb.actuate(out.tau)
         t3 = time.perf_counter()
-        self.log.record(k, t, d, est, refs, contact, out, self.reader.wall, (t3 - t0, t1 - t0, t2 - t1, t3 - t2, out.solve_time_s))
+        sim = stepper.out
+        read = sim.read_s
+        self.log.record(k, t, est, refs, contact, out, sim.wall, (read + t3 - t0, read + t1 - t0, t2 - t1, t3 - t2, out.solve_time_s))
         if self._info is not None:
             info = self._info
             info.k, info.t, info.refs, info.contact, info.output = k, t, refs, contact, out
             for hook in self.hooks:
                 hook(info)
-        self._apply_pushes(k)
-        mujoco.mj_step2(m, d)
-        for _ in range(self.substeps - 1):
-            mujoco.mj_step(m, d)
-        self.log.after_step(k, d)
+        if self._pushes:
+            self._apply_pushes(k)
+        stepper.advance(k)
+        self._prepared = k + 1
 
     def _apply_pushes(self, k: int) -> None:
         for start, end, force in self._pushes:
@@ -195,11 +204,11 @@ class Episode:
         if (k + 1) % STOP_CHECK_TICKS and k + 1 < self.n_ticks:
             return False
         a, b = max(0, k + 1 - STOP_CHECK_TICKS), k + 1
-        D, sc = self.log.data, self.scene
-        qpos = D["qpos"][a:b]
-        rel = np.einsum("tji,tj->ti", D["tray_mat"][a:b].reshape(-1, 3, 3), qpos[:, sc.object_qpos : sc.object_qpos + 3] - D["tray_pos"][a:b])
-        base = qpos[:, sc.base_qpos : sc.base_qpos + 7]
-        return bool(self.stop.terminal(rel, base[:, 2], tilt_angle(base[:, 3:7]), D["wall_contact"][a:b]))
+        qpos, tray_mat, tray_pos, wall_contact = self._stop_rows
+        obj, base = self.scene.object_qpos, self.scene.base_qpos
+        q = qpos[a:b]
+        rel = np.einsum("tji,tj->ti", tray_mat[a:b], q[:, obj : obj + 3] - tray_pos[a:b])
+        return bool(self.stop.terminal(rel, q[:, base + 2], tilt_angle(q[:, base + 3 : base + 7]), wall_contact[a:b]))
 
     def run(self, log_path: str | None = None, keep_log: bool = False) -> EpisodeResult:
         """Run every tick (or until the stop rule), then summarise; ``log_path`` saves the run log."""

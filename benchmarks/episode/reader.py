@@ -13,13 +13,15 @@ from robots.errors import WaiterError
 from robots.scenes import Scene
 from wbc.estimate import StateEstimate
 
-SOURCE = Path(__file__).with_name("read_state.c")
+SOURCE = Path(__file__).with_name("sim_io.c")
 SLOT_SIZE, NORMAL_Z = 4, 3
 """A foot contact sensor's slot: 4 values, the contact normal's z the fourth."""
+MUJOCO_FUNCTIONS = ("mju_quat2Mat", "mju_mulMatTVec3", "mj_step1", "mj_step2", "mj_step")
+"""The functions of MuJoCo's shared library that sim_io.c calls (by address)."""
 
 
 class _Reader(ctypes.Structure):
-    """``wbc_reader`` of read_state.c: the arrays' addresses and the layout, made once."""
+    """``wbc_reader`` of sim_io.c: the arrays' addresses and the layout, made once."""
 
     _fields_ = [(name, ctypes.c_void_p) for name in ("qpos", "qvel", "sensordata", "q", "v", "contact", "gather_q", "gather_v", "quat")] \
         + [(name, ctypes.c_long) for name in ("nq", "nv", "touch_start", "feet", "slots", "slot_size", "normal_z", "wall_start", "wall_size")] \
@@ -29,9 +31,11 @@ class _Reader(ctypes.Structure):
 _COMPILED: tuple | None = None
 
 
-def _compiled_reader() -> tuple | None:
-    """read_state.c compiled (once, cached) and the addresses of MuJoCo's two functions it calls, or
-    None without a C compiler, a usable cache or MuJoCo's shared library (the reader then uses numpy)."""
+def compiled_sim_io() -> tuple[ctypes.CDLL, dict[str, int]] | None:
+    """sim_io.c compiled (once, cached) and the addresses of the MuJoCo functions it calls
+    (:data:`MUJOCO_FUNCTIONS`, from the shared library the Python bindings load), or None without a
+    C compiler, a usable cache or MuJoCo's shared library (the reader and the stepper then use
+    numpy and the bindings)."""
     global _COMPILED
     if _COMPILED is None:
         from wbc.codegen import CompileError, compile_source
@@ -41,18 +45,20 @@ def _compiled_reader() -> tuple | None:
             lib = ctypes.CDLL(str(path))
             found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
             mj = ctypes.CDLL(str(found[0]))
-            functions = tuple(ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in ("mju_quat2Mat", "mju_mulMatTVec3"))
+            functions = {name: ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in MUJOCO_FUNCTIONS}
         except (CompileError, WaiterError, OSError, IndexError, AttributeError):
             return None
-        lib.wbc_read_state.restype = ctypes.c_int
+        for name in ("wbc_read_state", "wbc_prepare", "wbc_advance"):
+            getattr(lib, name).restype = ctypes.c_int
         lib.wbc_read_state.argtypes = [ctypes.c_void_p]
-        _COMPILED = (lib, *functions)
+        lib.wbc_prepare.argtypes = lib.wbc_advance.argtypes = [ctypes.c_void_p, ctypes.c_long]
+        _COMPILED = (lib, functions)
     return _COMPILED
 
 
 class SimReader:
     """Reads the simulator's state into preallocated arrays (MuJoCo -> Pinocchio and log terms):
-    in one compiled call over the arrays' addresses when a C compiler is there (read_state.c), else
+    in one compiled call over the arrays' addresses when a C compiler is there (sim_io.c), else
     in numpy (the same values)."""
 
     def __init__(self, scene: Scene, compiled: bool = True) -> None:
@@ -64,12 +70,21 @@ class SimReader:
         self._nz = np.zeros(self._normal_z.shape)
         self._wall_found = d.sensordata[scene.wall_sensors]
         self.wall = False
-        compiled_io = _compiled_reader() if compiled else None
-        self._lib, self._mujoco = (compiled_io[0], compiled_io[1:]) if compiled_io else (None, ())
+        compiled_io = compiled_sim_io() if compiled else None
+        self._lib, self._mujoco = (compiled_io[0], compiled_io[1]) if compiled_io else (None, {})
+        self.compiled = self._lib is not None
+        """Whether :meth:`read` is the compiled call (else numpy)."""
         self._bound: tuple | None = None
 
-    def _bind(self, est: StateEstimate) -> ctypes.Structure:
-        """The compiled reader's arguments for ``est``'s arrays (made again for another estimate)."""
+    def bound(self, est: StateEstimate) -> tuple[ctypes.Structure, tuple]:
+        """The compiled reader's arguments for ``est``'s arrays and the index arrays they point at
+        (whoever keeps the arguments keeps those too); made again for another estimate."""
+        b = self._bound
+        if b is None or not (b[0] is est.q and b[1] is est.v and b[2] is est.foot_contact):
+            b = self._bind(est)
+        return b[3], b[4]
+
+    def _bind(self, est: StateEstimate) -> tuple:
         sm, d, touch, wall = self.smap, self.scene.data, self.scene.touch_sensors, self.scene.wall_sensors
         for a, dtype in ((est.q, np.float64), (est.v, np.float64), (est.foot_contact, np.bool_)):
             if a.dtype != dtype or not a.flags.c_contiguous:
@@ -79,9 +94,10 @@ class SimReader:
         addr = lambda a: a.ctypes.data  # noqa: E731
         args = _Reader(addr(d.qpos), addr(d.qvel), addr(d.sensordata), addr(est.q), addr(est.v), addr(est.foot_contact),
                        *(addr(a) for a in keep), sm.nq, sm.nv, touch.start, self._normal_z.shape[0], self._normal_z.shape[1],
-                       SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start, *self._mujoco)
+                       SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start, self._mujoco["mju_quat2Mat"],
+                       self._mujoco["mju_mulMatTVec3"])
         self._bound = (est.q, est.v, est.foot_contact, args, keep)
-        return args
+        return self._bound
 
     def read(self, est: StateEstimate) -> None:
         """The robot's (q, v) and the simulator's foot contacts into ``est``; the wall flag into :attr:`wall`.
@@ -91,9 +107,7 @@ class SimReader:
         sensors of the scene, evaluated with this step's collision detection.
         """
         if self._lib is not None:
-            b = self._bound
-            args = b[3] if b is not None and b[0] is est.q and b[1] is est.v and b[2] is est.foot_contact else self._bind(est)
-            self.wall = bool(self._lib.wbc_read_state(ctypes.byref(args)))
+            self.wall = bool(self._lib.wbc_read_state(ctypes.byref(self.bound(est)[0])))
             return
         self.smap.to_pinocchio(self._qpos, self._qvel, est.q, est.v)
         np.abs(self._normal_z, out=self._nz)

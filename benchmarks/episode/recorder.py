@@ -23,7 +23,9 @@ leg order of every per-foot array).
 
 Per tick the recorder copies a few contiguous blocks (the simulator's qpos, qvel, the measured
 state, the references, the controller's outputs); :meth:`RunLog.arrays` derives the arrays above
-from them at the end.
+from them at the end. The simulator's blocks (:attr:`RunLog.state_rows` before a step,
+:attr:`RunLog.step_rows` after it) are (log array, MjData view) pairs: :mod:`.stepper` copies them
+in its compiled call, or row by row in numpy.
 """
 
 from __future__ import annotations
@@ -68,29 +70,34 @@ class RunLog:
         self.data["wall_contact"] = np.zeros(n, dtype=bool)
         self.data["qp_status"] = np.zeros(n, dtype=np.int8)
         D = self.data
-        self._t, self._qpos, self._qvel, self._q, self._v = D["t"], D["qpos"], D["qvel"], D["q"], D["v"]
-        self._tray_pos, self._tray_mat, self._com, self._feet = D["tray_pos"], D["tray_mat"], D["com_pos"], D["feet_pos"]
+        d = scene.data
+        ts, ob, ov = scene.tray_site, scene.object_body, scene.object_qvel
+        self.state_rows = ((D["qpos"], d.qpos), (D["qvel"], d.qvel), (D["tray_pos"], d.site_xpos[ts]),
+                           (D["tray_mat"], d.site_xmat[ts]))
+        """The simulator's state at a tick (after ``mj_step1``): (log array, MjData view) pairs."""
+        self.step_rows = ((D["object_qacc"], d.qacc[ov : ov + 6]), (D["object_mat"], d.xmat[ob]),
+                          (D["tray_sensor"], d.sensordata[scene.tray_sensor]), (D["tray_pos_after"], d.site_xpos[ts]),
+                          (D["tray_mat_after"], d.site_xmat[ts]), (D["object_pos_after"], d.xpos[ob]))
+        """The step just taken (after the tick's last substep): the object's acceleration with the
+        orientation it was computed at, the tray contact sensor's forces with the tray's and the
+        object's poses they were computed at."""
+        self._t, self._q, self._v, self._com, self._feet = D["t"], D["q"], D["v"], D["com_pos"], D["feet_pos"]
         self._refs, self._tray_f, self._ground_f, self._tau = D["refs"], D["tray_forces_qp"], D["ground_forces_qp"], D["tau"]
         self._obs, self._stance, self._contact, self._wall = D["observer_base_force"], D["stance"], D["foot_contact"], D["wall_contact"]
-        self._status, self._qacc, self._omat = D["qp_status"], D["object_qacc"], D["object_mat"]
-        self._sensor, self._tp, self._tm, self._op = D["tray_sensor"], D["tray_pos_after"], D["tray_mat_after"], D["object_pos_after"]
-        d = scene.data
-        self._sensor_src = d.sensordata[scene.tray_sensor]
-        self._tp_src, self._tm_src, self._op_src = d.site_xpos[scene.tray_site], d.site_xmat[scene.tray_site], d.xpos[scene.object_body]
+        self._status = D["qp_status"]
         self._times = [D[f"{k}_us"] for k in TIMINGS]
-        self._tray_site = scene.tray_site
-        self._ov = scene.object_qvel
-        self._ob = scene.object_body
 
-    def record(self, i: int, t: float, d: mujoco.MjData, est, refs, contact, out, wall: bool, times_s) -> None:
-        """Row ``i``: this tick's state (before the simulator steps), references and controller output."""
+    def record_state(self, i: int) -> None:
+        """Row ``i`` of :attr:`state_rows` (the simulator's state at tick ``i``, before it steps)."""
+        for dst, src in self.state_rows:
+            dst[i] = src
+
+    def record(self, i: int, t: float, est, refs, contact, out, wall: bool, times_s) -> None:
+        """Row ``i``: this tick's measured state, references and controller output (the simulator's
+        state of the row: :meth:`record_state`)."""
         self._t[i] = t
-        self._qpos[i] = d.qpos
-        self._qvel[i] = d.qvel
         self._q[i] = est.q
         self._v[i] = est.v
-        self._tray_pos[i] = d.site_xpos[self._tray_site]
-        self._tray_mat[i] = d.site_xmat[self._tray_site]
         self._com[i] = est.terms.com
         self._feet[i] = est.terms.feet
         self._refs[i] = refs.vector[TIME_ONLY]
@@ -109,14 +116,10 @@ class RunLog:
             arr[i] = v * 1e6
         self.n = i + 1
 
-    def after_step(self, i: int, d: mujoco.MjData) -> None:
-        """The step just taken: the object's acceleration (with the orientation it was computed at) and
-        the tray contact sensor's forces (with the tray's and the object's poses they were computed at)."""
-        ov = self._ov
-        self._qacc[i] = d.qacc[ov : ov + 6]
-        self._omat[i] = d.xmat[self._ob]
-        self._sensor[i] = self._sensor_src
-        self._tp[i], self._tm[i], self._op[i] = self._tp_src, self._tm_src, self._op_src
+    def after_step(self, i: int) -> None:
+        """Row ``i`` of :attr:`step_rows` (the step just taken)."""
+        for dst, src in self.step_rows:
+            dst[i] = src
 
     def rows(self, name: str, start: int, stop: int) -> np.ndarray:
         return self.data[name][start:stop]

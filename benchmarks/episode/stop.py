@@ -62,12 +62,18 @@ def failure_events(rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, w
     contact frame; ``base_z``, ``base_tilt`` (rad); ``wall`` (booleans)."""
     rel = np.asarray(rel)
     slip = np.linalg.norm(rel[:, :2] - rel[0, :2], axis=1) > SLIP_LIMIT_M if rel.shape[0] else np.zeros(0, bool)
+    return {"slip": slip, **stop_events(rel, base_z, base_tilt, wall, side, scenario)}
+
+
+def stop_events(rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall: np.ndarray,
+                side: float, scenario: str) -> dict[str, np.ndarray]:
+    """The events of :data:`STOP_EVENTS` (those of :func:`failure_events` but the slip), per tick."""
     dropped = (np.abs(rel[:, 0]) > TRAY_HALF_SIDE) | (np.abs(rel[:, 1]) > TRAY_HALF_SIDE) | (rel[:, 2] < 0.0) | (rel[:, 2] > side)
     if scenario == "stand":
         fallen = (base_z < STAND_MIN_HEIGHT_M) | (base_tilt > np.deg2rad(STAND_MAX_TILT_DEG))
     else:
         fallen = (base_z < FALL_HEIGHT_M) | (base_tilt > np.deg2rad(FALL_TILT_DEG))
-    return {"slip": slip, "drop": dropped, "fall": fallen, "wall_contact": np.asarray(wall, bool)}
+    return {"drop": dropped, "fall": fallen, "wall_contact": np.asarray(wall, bool)}
 
 
 class StopRule:
@@ -95,7 +101,7 @@ class StopRule:
 
     def terminal(self, rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall: np.ndarray) -> str:
         """The first stop event among the given rows (``rel`` etc. as in :func:`failure_events`), or ""."""
-        ev = failure_events(rel, base_z, base_tilt, wall, self.side, self.scenario)
+        ev = stop_events(rel, base_z, base_tilt, wall, self.side, self.scenario)
         for name in STOP_EVENTS:
             if ev[name].any():
                 self.reason = name

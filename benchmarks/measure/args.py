@@ -63,8 +63,17 @@ def qpbenchmark(ap: argparse.ArgumentParser) -> None:
                     " default, low_accuracy, mid_accuracy, high_accuracy; controller.solver_settings has the same four)")
 
 
+def phases(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("config", nargs="?", help="config file (TOML or JSON; default: the default course)")
+    _set(ap)
+    ap.add_argument("--seconds", type=float, default=0.0, help="simulated seconds (0: the scenario's whole length)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs, one table each")
+    ap.add_argument("--out", default="", metavar="FILE", help="also write the tables to this Markdown file")
+
+
 TOOLS = {
     "latency": ("tick_latency", "tick latency per stage and solver, against the solver's own time", latency),
+    "phases": ("loop_phases", "where a `waiter run` tick's time goes: each part of the loop timed over an episode", phases),
     "qp-reduction": ("qp_reduction", "does a smaller form of the QP solve faster? (recorded QPs, DAQP)", qp_reduction),
     "hard-case": ("hard_case", "one case under several planners: tray tilt and force angles over time", hard_case),
     "qpbenchmark": ("qpbench", "run qpbenchmark on QPs exported by a campaign (--export-qps)", qpbenchmark),

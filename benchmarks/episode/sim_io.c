@@ -1,0 +1,112 @@
+/* The simulator's side of a control tick in one call each: the state read (benchmarks/episode/
+ * reader.py, SimReader.read) and the step between two ticks (benchmarks/episode/stepper.py,
+ * SimStepper), so that a tick crosses from Python into C once for the simulator, not a dozen times.
+ *
+ * wbc_read_state: MuJoCo's (qpos, qvel) into Pinocchio's (q, v), the feet's touchdown flags and the
+ * wall flag.
+ *
+ * q = qpos gathered (the free joint's quaternion reordered from w,x,y,z to x,y,z,w by the gather
+ * indices); v = qvel gathered, its linear part rotated into the base frame (R^T v, R the base's
+ * rotation), with MuJoCo's own mju_quat2Mat and mju_mulMatTVec3 (their addresses given), so every
+ * value is the one the Python path computes. A foot touches down when one of its contact sensor's
+ * slots has a normal within 45 degrees of vertical (|n_z| >= 0.7: an empty slot is zero); the wall
+ * flag is any nonzero value of the wall's contact sensors.
+ */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime */
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+typedef void (*quat2mat_fn)(double *res, const double *quat);
+typedef void (*mulmattvec3_fn)(double *res, const double *mat, const double *vec);
+
+typedef struct {
+    const double *qpos, *qvel, *sensordata;
+    double *q, *v;
+    unsigned char *contact;
+    const long *gather_q, *gather_v, *quat;
+    long nq, nv;
+    long touch_start, feet, slots, slot_size, normal_z; /* slot s of foot f: touch_start + (f * slots + s) * slot_size */
+    long wall_start, wall_size;
+    quat2mat_fn quat2mat;
+    mulmattvec3_fn mulmattvec3;
+} wbc_reader;
+
+int wbc_read_state(const wbc_reader *r) {
+    for (long i = 0; i < r->nq; ++i) r->q[i] = r->qpos[r->gather_q[i]];
+    for (long i = 0; i < r->nv; ++i) r->v[i] = r->qvel[r->gather_v[i]];
+    double quat[4], R[9], lin[3];
+    for (int k = 0; k < 4; ++k) quat[k] = r->qpos[r->quat[k]];
+    r->quat2mat(R, quat);
+    r->mulmattvec3(lin, R, r->v);
+    for (int k = 0; k < 3; ++k) r->v[k] = lin[k];
+    for (long f = 0; f < r->feet; ++f) {
+        unsigned char down = 0;
+        for (long s = 0; s < r->slots; ++s)
+            if (fabs(r->sensordata[r->touch_start + (f * r->slots + s) * r->slot_size + r->normal_z]) >= 0.7) down = 1;
+        r->contact[f] = down;
+    }
+    int wall = 0;
+    for (long i = 0; i < r->wall_size; ++i)
+        if (r->sensordata[r->wall_start + i] != 0.0) wall = 1;
+    return wall;
+}
+
+/* wbc_advance: the rest of MuJoCo's step from the actuation the tick wrote (mj_step2, then
+ * mj_step for the remaining substeps), the run log's rows of that step (row i of each "after"
+ * copy), then wbc_prepare of the next tick: mj_step1 (kinematics and contact detection of the new
+ * state), the state read and the log's rows of that state (row i + 1 of each
+ * "before" copy, if the log has it). MuJoCo's functions are given as addresses (those the Python
+ * bindings call), so every value is the one the Python path computes, in the same order. The
+ * three parts are timed (step_s, step1_s, read_s: the tick's read is part of its latency, the
+ * others are measured for the loop's breakdown). */
+typedef void (*mj_step_fn)(const void *model, void *data);
+
+typedef struct {
+    const double *src;
+    double *dst; /* row i of a log array: dst + i * n */
+    long n;
+} wbc_row_copy;
+
+typedef struct {
+    wbc_reader reader;
+    const void *model;
+    void *data;
+    mj_step_fn step1, step2, step;
+    long substeps;
+    const wbc_row_copy *before, *after;
+    long n_before, n_after, rows;
+    double step_s, step1_s, read_s; /* out: the last step's (mj_step2 and the substeps), mj_step1's, the read's durations (s) */
+    long wall;                       /* out: the last read's wall flag */
+} wbc_stepper;
+
+static double monotonic_s(void) { /* the clock of Python's time.perf_counter on Linux */
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void copy_rows(const wbc_row_copy *c, long count, long i) {
+    for (long k = 0; k < count; ++k) memcpy(c[k].dst + i * c[k].n, c[k].src, (size_t)c[k].n * sizeof(double));
+}
+
+int wbc_prepare(wbc_stepper *s, long i) {
+    double t0 = monotonic_s();
+    s->step1(s->model, s->data);
+    double t1 = monotonic_s();
+    s->wall = wbc_read_state(&s->reader);
+    double t2 = monotonic_s();
+    s->step1_s = t1 - t0;
+    s->read_s = t2 - t1;
+    if (i < s->rows) copy_rows(s->before, s->n_before, i);
+    return (int)s->wall;
+}
+
+int wbc_advance(wbc_stepper *s, long i) {
+    double t0 = monotonic_s();
+    s->step2(s->model, s->data);
+    for (long k = 1; k < s->substeps; ++k) s->step(s->model, s->data);
+    s->step_s = monotonic_s() - t0;
+    copy_rows(s->after, s->n_after, i);
+    return wbc_prepare(s, i + 1);
+}

@@ -1,0 +1,114 @@
+"""The simulator's side of the episode loop: the step between two control ticks and the state read.
+
+A control tick (:meth:`benchmarks.episode.loop.Episode.tick`) needs the simulator at two points:
+at its start, the new state's kinematics and contacts (``mj_step1``), the state read into the
+estimate (:class:`~benchmarks.episode.reader.SimReader`) and the run log's row of that state
+(:attr:`~benchmarks.episode.recorder.RunLog.state_rows`); at its end, the rest of the step from the
+actuation it wrote (``mj_step2``, then ``mj_step`` for the other substeps) and the log's row of that
+step (:attr:`~benchmarks.episode.recorder.RunLog.step_rows`). :meth:`SimStepper.advance` does the
+end of tick k and the start of tick k + 1 in one compiled call (``sim_io.c``: MuJoCo's functions by
+the addresses the bindings call, the log's rows by ``memcpy``), so that the tick crosses into C
+once for the simulator instead of a dozen times; without a C compiler the same calls are made from
+Python, in the same order, with the same values.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import time
+import types
+
+import mujoco
+import numpy as np
+
+from wbc.estimate import StateEstimate
+
+from .reader import _Reader, SimReader, compiled_sim_io
+from .recorder import RunLog
+
+
+class _RowCopy(ctypes.Structure):
+    """``wbc_row_copy`` of sim_io.c: row i of a log array is ``dst + i * n``."""
+
+    _fields_ = [("src", ctypes.c_void_p), ("dst", ctypes.c_void_p), ("n", ctypes.c_long)]
+
+
+class _Stepper(ctypes.Structure):
+    """``wbc_stepper`` of sim_io.c."""
+
+    _fields_ = [("reader", _Reader), ("model", ctypes.c_void_p), ("data", ctypes.c_void_p), ("step1", ctypes.c_void_p),
+                ("step2", ctypes.c_void_p), ("step", ctypes.c_void_p), ("substeps", ctypes.c_long),
+                ("before", ctypes.c_void_p), ("after", ctypes.c_void_p), ("n_before", ctypes.c_long),
+                ("n_after", ctypes.c_long), ("rows", ctypes.c_long), ("step_s", ctypes.c_double), ("step1_s", ctypes.c_double),
+                ("read_s", ctypes.c_double), ("wall", ctypes.c_long)]
+
+
+def _row_copies(pairs) -> ctypes.Array:
+    """The (log array, MjData view) pairs as ``wbc_row_copy`` entries (each row and source contiguous float64)."""
+    for dst, src in pairs:
+        if dst.dtype != np.float64 or src.dtype != np.float64 or not (dst.flags.c_contiguous and src.flags.c_contiguous) \
+                or dst[0].size != src.size:
+            raise ValueError("SimStepper: every log row copy needs a contiguous float64 source of the row's size")
+    return (_RowCopy * len(pairs))(*(_RowCopy(src.ctypes.data, dst.ctypes.data, src.size) for dst, src in pairs))
+
+
+class SimStepper:
+    """Steps ``reader``'s scene between ticks and reads its state into ``est``, writing ``log``'s
+    simulator rows; ``compiled``: the one-call path when the reader's is (else the Python calls).
+
+    After :meth:`prepare` (tick i's start) or :meth:`advance` (tick i's end and tick i + 1's start),
+    :attr:`out` holds the call's figures: ``read_s``, the state read's duration (s), and ``wall``, its
+    wall flag (0 or 1); ``step1_s`` and (after :meth:`advance`) ``step_s``, MuJoCo's ``mj_step1`` and
+    the rest of the step (s). The compiled call writes them in place (nothing is copied per tick).
+    """
+
+    def __init__(self, reader: SimReader, log: RunLog, est: StateEstimate, substeps: int, compiled: bool = True) -> None:
+        self.reader, self.log, self.est = reader, log, est
+        self.m, self.d = reader.scene.model, reader.scene.data
+        self.substeps = substeps
+        self._lib = None
+        compiled_io = compiled_sim_io() if compiled and reader.compiled else None
+        if compiled_io is not None:
+            self._lib, functions = compiled_io
+            reader_args, self._keep = reader.bound(est)
+            self._before, self._after = _row_copies(log.state_rows), _row_copies(log.step_rows)
+            self.out = _Stepper(reader_args, self.m._address, self.d._address, functions["mj_step1"], functions["mj_step2"],
+                                functions["mj_step"], substeps, ctypes.addressof(self._before), ctypes.addressof(self._after),
+                                len(self._before), len(self._after), len(log.data["t"]), 0.0, 0.0, 0.0, 0)
+            self._ref = ctypes.byref(self.out)
+        else:
+            self.out = types.SimpleNamespace(step_s=0.0, step1_s=0.0, read_s=0.0, wall=0)
+        self.compiled = self._lib is not None
+
+    def prepare(self, i: int) -> None:
+        """Tick i's start: ``mj_step1``, the state read, the log's state row i (if the log has it)."""
+        if self._lib is not None:
+            self._lib.wbc_prepare(self._ref, i)
+        else:
+            self._prepare_python(i)
+
+    def advance(self, i: int) -> None:
+        """Tick i's end (the rest of the step from the actuation written, the log's step row i),
+        then :meth:`prepare` of tick i + 1."""
+        if self._lib is not None:
+            self._lib.wbc_advance(self._ref, i)
+            return
+        m, d = self.m, self.d
+        t0 = time.perf_counter()
+        mujoco.mj_step2(m, d)
+        for _ in range(self.substeps - 1):
+            mujoco.mj_step(m, d)
+        self.out.step_s = time.perf_counter() - t0
+        self.log.after_step(i)
+        self._prepare_python(i + 1)
+
+    def _prepare_python(self, i: int) -> None:
+        t0 = time.perf_counter()
+        mujoco.mj_step1(self.m, self.d)
+        t1 = time.perf_counter()
+        self.reader.read(self.est)
+        t2 = time.perf_counter()
+        out = self.out
+        out.step1_s, out.read_s, out.wall = t1 - t0, t2 - t1, int(self.reader.wall)
+        if i < len(self.log.data["t"]):
+            self.log.record_state(i)
