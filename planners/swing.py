@@ -51,27 +51,42 @@ def swing_table(start: np.ndarray, end: np.ndarray, height: float, T: float, ts:
     """:func:`swing_trajectory` as one array, len(ts) x 3 x 3: (sample, position / velocity /
     acceleration, xyz), a planner's table of the swing's rows."""
     start, end = np.asarray(start, float), np.asarray(end, float)
+    return swing_tables(start[None], end[None], height, T, ts, descent_speed, times)[0]
+
+
+def swing_tables(starts: np.ndarray, ends: np.ndarray, height: float, T: float, ts: np.ndarray,
+                 descent_speed: float = 0.2, times: SwingTimes | None = None) -> np.ndarray:
+    """:func:`swing_table` of several feet swinging together (``starts``, ``ends``: k x 3): a
+    k x len(ts) x 3 x 3 array (the same values as k tables, element for element). It is computed
+    with the samples along the last axis (long contiguous loops; numpy is slow over an inner axis
+    of 2 or 3) and returned as a transposed view of that."""
+    starts, ends = np.asarray(starts, float), np.asarray(ends, float)
     ts = np.asarray(ts, float)
     if times is None or not times.matches(T, ts):
         times = SwingTimes(T, ts)
-    tab = np.empty((times.ts.size, 3, 3))
-    apex = max(start[2], end[2]) + height
-    d = end[:2] - start[:2]
-    b0, b1, b2 = times.smooth
-    tab[:, 0, :2] = start[:2] + d * b0
-    tab[:, 1, :2] = d * b1 / T
-    tab[:, 2, :2] = d * b2 / T**2
+    k = starts.shape[0]
+    out = np.empty((k, 3, 3, times.ts.size))  # foot, position / velocity / acceleration, xyz, sample
+    pos, vel, acc = out[:, 0], out[:, 1], out[:, 2]
+    apex = (np.maximum(starts[:, 2], ends[:, 2]) + height)[:, None]
+    z0, z1 = starts[:, 2:3], ends[:, 2:3]
+    d = (ends[:, :2] - starts[:, :2])[:, :, None]
+    b0, b1, b2 = (b[:, 0] for b in times.smooth)
+    pos[:, :2] = starts[:, :2, None] + d * b0
+    vel[:, :2] = d * b1 / T
+    acc[:, :2] = d * b2 / T**2
     up, down = times.up, times.down
-    tab[up, 0, 2], tab[up, 1, 2], tab[up, 2, 2] = _cubic_rest_to_rest(start[2], apex, times.h, times.lift)
-    tab[down, 0, 2], tab[down, 1, 2], tab[down, 2, 2] = _cubic_rest_to_rest(apex, end[2], times.h, times.lower)
+    pos[:, 2, up], vel[:, 2, up], acc[:, 2, up] = _cubic_rest_to_rest(z0, apex, times.h, times.lift)
+    pos[:, 2, down], vel[:, 2, down], acc[:, 2, down] = _cubic_rest_to_rest(apex, z1, times.h, times.lower)
     before, late = times.before, times.late
-    tab[before, 0], tab[before, 1:] = start, 0.0
+    pos[:, :, before] = starts[:, :, None]
+    vel[:, :, before] = 0.0
+    acc[:, :, before] = 0.0
     if times.late_s.size:
-        tab[late, 0] = end
-        tab[late, 0, 2] -= descent_speed * times.late_s
-        tab[late, 1] = [0.0, 0.0, -descent_speed]
-        tab[late, 2] = 0.0
-    return tab
+        pos[:, :, late] = ends[:, :, None]
+        pos[:, 2, late] -= descent_speed * times.late_s
+        vel[:, :, late] = np.array([0.0, 0.0, -descent_speed])[:, None]
+        acc[:, :, late] = 0.0
+    return out.transpose(0, 3, 1, 2)
 
 
 def swing_trajectory(start: np.ndarray, end: np.ndarray, height: float, T: float, ts: np.ndarray,

@@ -13,7 +13,7 @@ from .com_mpc import ComMPC
 from .mpc_worker import ComMPCWorker
 from .gait import TrotScheduler
 from .object_path import ObjectTrajectory
-from .swing import SwingTimes, swing_table
+from .swing import SwingTimes, swing_tables
 from .terrain import TerrainFootholds
 
 TABLE_COLUMNS = TIME_ONLY.stop
@@ -172,8 +172,9 @@ class WalkingPlanner(Planner):
                 target[:2], ground = chosen[row]
                 target[2] = ground + self.foot_z0
             self._targets[i] = target
-            self._swing_tab[i] = swing_table(estimate.feet[i].copy(), target, self.step_height, g.swing_s, times.ts,
-                                             times=times)
+        tables = swing_tables(estimate.feet[list(pair)], targets, self.step_height, g.swing_s, times.ts, times=times)
+        for row, i in enumerate(pair):
+            self._swing_tab[i] = tables[row]
         self._swing_key = (pair, start)
 
     def _swing_times(self, swing_s: float, samples: int) -> SwingTimes:
