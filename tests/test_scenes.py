@@ -221,3 +221,29 @@ def test_the_compiled_step_between_ticks_is_the_python_step_to_the_bit():
         if not key.endswith("_us"):
             assert np.array_equal(a[key], b[key]), key
     assert not np.any(a["qp_status"]) and np.ptp(a["object_acc"][:, 2]) > 0
+
+
+def test_a_mujoco_error_inside_the_compiled_step_raises_as_the_bindings_raise_it():
+    """An error MuJoCo reports inside the stepper's compiled call (here MuJoCo's own mju_error,
+    called where the step would be) comes back as mujoco.FatalError with MuJoCo's message, and
+    MuJoCo's error hook is what it was before the call."""
+    import ctypes
+    from pathlib import Path
+
+    from benchmarks.config import load_config
+    from benchmarks.episode.loop import Episode
+
+    ep = Episode(load_config(None, ["scenario.duration=0.01"]))
+    st = ep.stepper
+    assert st.compiled
+    mj = ctypes.CDLL(str(sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*"))[0]))
+    hook = ctypes.c_void_p.in_dll(mj, "mju_user_error")
+    before = hook.value
+    ep.tick(0)  # the first tick's start and end, the second's start
+    assert hook.value == before
+    message = ctypes.create_string_buffer(b"a deliberate MuJoCo error")
+    st.out.step2 = ctypes.cast(mj.mju_error, ctypes.c_void_p).value  # called as step2(model, data): mju_error(message, ...)
+    st.out.model = ctypes.addressof(message)
+    with pytest.raises(mujoco.FatalError, match="a deliberate MuJoCo error"):
+        ep.tick(1)
+    assert hook.value == before

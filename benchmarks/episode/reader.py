@@ -18,6 +18,8 @@ SLOT_SIZE, NORMAL_Z = 4, 3
 """A foot contact sensor's slot: 4 values, the contact normal's z the fourth."""
 MUJOCO_FUNCTIONS = ("mju_quat2Mat", "mju_mulMatTVec3", "mj_step1", "mj_step2", "mj_step")
 """The functions of MuJoCo's shared library that sim_io.c calls (by address)."""
+MUJOCO_ERROR_HOOK = "mju_user_error"
+"""MuJoCo's legacy error hook, which sim_io.c sets for the length of a call (its address, with the functions')."""
 
 
 class _Reader(ctypes.Structure):
@@ -33,7 +35,8 @@ _COMPILED: tuple | None = None
 
 def compiled_sim_io() -> tuple[ctypes.CDLL, dict[str, int]] | None:
     """sim_io.c compiled (once, cached) and the addresses of the MuJoCo functions it calls
-    (:data:`MUJOCO_FUNCTIONS`, from the shared library the Python bindings load), or None without a
+    (:data:`MUJOCO_FUNCTIONS`, from the shared library the Python bindings load) and of the error
+    hook it sets (:data:`MUJOCO_ERROR_HOOK`), or None without a
     C compiler, a usable cache or MuJoCo's shared library (the reader and the stepper then use
     numpy and the bindings)."""
     global _COMPILED
@@ -46,6 +49,7 @@ def compiled_sim_io() -> tuple[ctypes.CDLL, dict[str, int]] | None:
             found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
             mj = ctypes.CDLL(str(found[0]))
             functions = {name: ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in MUJOCO_FUNCTIONS}
+            functions[MUJOCO_ERROR_HOOK] = ctypes.addressof(ctypes.c_void_p.in_dll(mj, MUJOCO_ERROR_HOOK))
         except (CompileError, WaiterError, OSError, IndexError, AttributeError):
             return None
         for name in ("wbc_read_state", "wbc_prepare", "wbc_advance"):

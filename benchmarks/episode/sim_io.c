@@ -14,6 +14,7 @@
  */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
+#include <setjmp.h>
 #include <string.h>
 #include <time.h>
 
@@ -55,18 +56,26 @@ int wbc_read_state(const wbc_reader *r) {
 /* wbc_advance: the rest of MuJoCo's step from the actuation the tick wrote (mj_step2, then
  * mj_step for the remaining substeps), the run log's rows of that step (row i of each "after"
  * copy), then wbc_prepare of the next tick: mj_step1 (kinematics and contact detection of the new
- * state), the state read and the log's rows of that state (row i + 1 of each
- * "before" copy, if the log has it). MuJoCo's functions are given as addresses (those the Python
- * bindings call), so every value is the one the Python path computes, in the same order. The
- * three parts are timed (step_s, step1_s, read_s: the tick's read is part of its latency, the
- * others are measured for the loop's breakdown). */
+ * state), the state read and the log's rows of that state (row i + 1 of each "before" copy, if
+ * the log has it). MuJoCo's functions are given as addresses (those the Python bindings call), so
+ * every value is the one the Python path computes, in the same order. The three parts are timed
+ * (step_s, step1_s, read_s: the tick's read is part of its latency, the others are measured for
+ * the loop's breakdown).
+ *
+ * A MuJoCo error inside the call (mju_error: MuJoCo reports a full arena or an unstable state as
+ * warnings, so an error is a broken model or a bug) comes back as it does through the bindings:
+ * the legacy error hook (mju_user_error, given by address) is set for the call to one that jumps
+ * back here, the call returns -1 with MuJoCo's message in `error`, and the hook is put back. */
 typedef void (*mj_step_fn)(const void *model, void *data);
+typedef void (*mj_error_fn)(const char *message);
 
 typedef struct {
     const double *src;
     double *dst; /* row i of a log array: dst + i * n */
     long n;
 } wbc_row_copy;
+
+#define WBC_ERROR_SIZE 1024
 
 typedef struct {
     wbc_reader reader;
@@ -78,7 +87,18 @@ typedef struct {
     long n_before, n_after, rows;
     double step_s, step1_s, read_s; /* out: the last step's (mj_step2 and the substeps), mj_step1's, the read's durations (s) */
     long wall;                       /* out: the last read's wall flag */
+    mj_error_fn *user_error;         /* MuJoCo's mju_user_error */
+    char error[WBC_ERROR_SIZE];      /* out: MuJoCo's message when a call returns -1 */
 } wbc_stepper;
+
+static _Thread_local jmp_buf mujoco_error_jump;
+static _Thread_local char mujoco_error_text[WBC_ERROR_SIZE];
+
+static void on_mujoco_error(const char *message) {
+    strncpy(mujoco_error_text, message, WBC_ERROR_SIZE - 1);
+    mujoco_error_text[WBC_ERROR_SIZE - 1] = '\0';
+    longjmp(mujoco_error_jump, 1);
+}
 
 static double monotonic_s(void) { /* the clock of Python's time.perf_counter on Linux */
     struct timespec ts;
@@ -90,7 +110,7 @@ static void copy_rows(const wbc_row_copy *c, long count, long i) {
     for (long k = 0; k < count; ++k) memcpy(c[k].dst + i * c[k].n, c[k].src, (size_t)c[k].n * sizeof(double));
 }
 
-int wbc_prepare(wbc_stepper *s, long i) {
+static void prepare(wbc_stepper *s, long i) {
     double t0 = monotonic_s();
     s->step1(s->model, s->data);
     double t1 = monotonic_s();
@@ -99,14 +119,30 @@ int wbc_prepare(wbc_stepper *s, long i) {
     s->step1_s = t1 - t0;
     s->read_s = t2 - t1;
     if (i < s->rows) copy_rows(s->before, s->n_before, i);
-    return (int)s->wall;
 }
 
-int wbc_advance(wbc_stepper *s, long i) {
+static void advance(wbc_stepper *s, long i) {
     double t0 = monotonic_s();
     s->step2(s->model, s->data);
     for (long k = 1; k < s->substeps; ++k) s->step(s->model, s->data);
     s->step_s = monotonic_s() - t0;
     copy_rows(s->after, s->n_after, i);
-    return wbc_prepare(s, i + 1);
+    prepare(s, i + 1);
 }
+
+static int guarded(void (*body)(wbc_stepper *, long), wbc_stepper *s, long i) {
+    mj_error_fn previous = *s->user_error;
+    *s->user_error = on_mujoco_error;
+    if (setjmp(mujoco_error_jump) != 0) {
+        *s->user_error = previous;
+        memcpy(s->error, mujoco_error_text, WBC_ERROR_SIZE);
+        return -1;
+    }
+    body(s, i);
+    *s->user_error = previous;
+    return 0;
+}
+
+int wbc_prepare(wbc_stepper *s, long i) { return guarded(prepare, s, i); }
+
+int wbc_advance(wbc_stepper *s, long i) { return guarded(advance, s, i); }

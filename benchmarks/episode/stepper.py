@@ -9,7 +9,8 @@ step (:attr:`~benchmarks.episode.recorder.RunLog.step_rows`). :meth:`SimStepper.
 end of tick k and the start of tick k + 1 in one compiled call (``sim_io.c``: MuJoCo's functions by
 the addresses the bindings call, the log's rows by ``memcpy``), so that the tick crosses into C
 once for the simulator instead of a dozen times; without a C compiler the same calls are made from
-Python, in the same order, with the same values.
+Python, in the same order, with the same values. A MuJoCo error inside the compiled call raises
+``mujoco.FatalError`` with MuJoCo's message, as the bindings' calls do.
 """
 
 from __future__ import annotations
@@ -27,6 +28,10 @@ from .reader import _Reader, SimReader, compiled_sim_io
 from .recorder import RunLog
 
 
+ERROR_SIZE = 1024
+"""``WBC_ERROR_SIZE`` of sim_io.c: the bytes of a MuJoCo error message it keeps."""
+
+
 class _RowCopy(ctypes.Structure):
     """``wbc_row_copy`` of sim_io.c: row i of a log array is ``dst + i * n``."""
 
@@ -40,7 +45,8 @@ class _Stepper(ctypes.Structure):
                 ("step2", ctypes.c_void_p), ("step", ctypes.c_void_p), ("substeps", ctypes.c_long),
                 ("before", ctypes.c_void_p), ("after", ctypes.c_void_p), ("n_before", ctypes.c_long),
                 ("n_after", ctypes.c_long), ("rows", ctypes.c_long), ("step_s", ctypes.c_double), ("step1_s", ctypes.c_double),
-                ("read_s", ctypes.c_double), ("wall", ctypes.c_long)]
+                ("read_s", ctypes.c_double), ("wall", ctypes.c_long), ("user_error", ctypes.c_void_p),
+                ("error", ctypes.c_char * ERROR_SIZE)]
 
 
 def _row_copies(pairs) -> ctypes.Array:
@@ -74,7 +80,8 @@ class SimStepper:
             self._before, self._after = _row_copies(log.state_rows), _row_copies(log.step_rows)
             self.out = _Stepper(reader_args, self.m._address, self.d._address, functions["mj_step1"], functions["mj_step2"],
                                 functions["mj_step"], substeps, ctypes.addressof(self._before), ctypes.addressof(self._after),
-                                len(self._before), len(self._after), len(log.data["t"]), 0.0, 0.0, 0.0, 0)
+                                len(self._before), len(self._after), len(log.data["t"]), 0.0, 0.0, 0.0, 0,
+                                functions["mju_user_error"])
             self._ref = ctypes.byref(self.out)
         else:
             self.out = types.SimpleNamespace(step_s=0.0, step1_s=0.0, read_s=0.0, wall=0)
@@ -83,7 +90,8 @@ class SimStepper:
     def prepare(self, i: int) -> None:
         """Tick i's start: ``mj_step1``, the state read, the log's state row i (if the log has it)."""
         if self._lib is not None:
-            self._lib.wbc_prepare(self._ref, i)
+            if self._lib.wbc_prepare(self._ref, i):
+                self._raise()
         else:
             self._prepare_python(i)
 
@@ -91,7 +99,8 @@ class SimStepper:
         """Tick i's end (the rest of the step from the actuation written, the log's step row i),
         then :meth:`prepare` of tick i + 1."""
         if self._lib is not None:
-            self._lib.wbc_advance(self._ref, i)
+            if self._lib.wbc_advance(self._ref, i):
+                self._raise()
             return
         m, d = self.m, self.d
         t0 = time.perf_counter()
@@ -101,6 +110,10 @@ class SimStepper:
         self.out.step_s = time.perf_counter() - t0
         self.log.after_step(i)
         self._prepare_python(i + 1)
+
+    def _raise(self) -> None:
+        """A MuJoCo error inside the compiled call, raised as the bindings raise it."""
+        raise mujoco.FatalError(self.out.error.decode(errors="replace"))
 
     def _prepare_python(self, i: int) -> None:
         t0 = time.perf_counter()
