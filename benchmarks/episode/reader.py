@@ -22,7 +22,7 @@ MUJOCO_ERROR_HOOK = "mju_user_error"
 """MuJoCo's legacy error hook, which sim_io.c sets for the length of a call (its address, with the functions')."""
 
 
-class _Reader(ctypes.Structure):
+class ReaderArgs(ctypes.Structure):
     """``wbc_reader`` of sim_io.c: the arrays' addresses and the layout, made once."""
 
     _fields_ = [(name, ctypes.c_void_p) for name in ("qpos", "qvel", "sensordata", "q", "v", "contact", "gather_q", "gather_v", "quat")] \
@@ -96,7 +96,7 @@ class SimReader:
         keep = (np.ascontiguousarray(sm.gather_q, dtype=np.int64), np.ascontiguousarray(sm.qvel_index, dtype=np.int64),
                 np.ascontiguousarray(sm.qpos_index[3:7], dtype=np.int64))
         addr = lambda a: a.ctypes.data  # noqa: E731
-        args = _Reader(addr(d.qpos), addr(d.qvel), addr(d.sensordata), addr(est.q), addr(est.v), addr(est.foot_contact),
+        args = ReaderArgs(addr(d.qpos), addr(d.qvel), addr(d.sensordata), addr(est.q), addr(est.v), addr(est.foot_contact),
                        *(addr(a) for a in keep), sm.nq, sm.nv, touch.start, self._normal_z.shape[0], self._normal_z.shape[1],
                        SLOT_SIZE, NORMAL_Z, wall.start, wall.stop - wall.start, self._mujoco["mju_quat2Mat"],
                        self._mujoco["mju_mulMatTVec3"])

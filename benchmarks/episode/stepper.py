@@ -24,7 +24,7 @@ import numpy as np
 
 from wbc.estimate import StateEstimate
 
-from .reader import _Reader, SimReader, compiled_sim_io
+from .reader import ReaderArgs, SimReader, compiled_sim_io
 from .recorder import RunLog
 
 
@@ -41,7 +41,7 @@ class _RowCopy(ctypes.Structure):
 class _Stepper(ctypes.Structure):
     """``wbc_stepper`` of sim_io.c."""
 
-    _fields_ = [("reader", _Reader), ("model", ctypes.c_void_p), ("data", ctypes.c_void_p), ("step1", ctypes.c_void_p),
+    _fields_ = [("reader", ReaderArgs), ("model", ctypes.c_void_p), ("data", ctypes.c_void_p), ("step1", ctypes.c_void_p),
                 ("step2", ctypes.c_void_p), ("step", ctypes.c_void_p), ("substeps", ctypes.c_long),
                 ("before", ctypes.c_void_p), ("after", ctypes.c_void_p), ("n_before", ctypes.c_long),
                 ("n_after", ctypes.c_long), ("rows", ctypes.c_long), ("step_s", ctypes.c_double), ("step1_s", ctypes.c_double),
