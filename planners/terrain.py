@@ -20,15 +20,49 @@ point in reach the nominal foothold is kept.
 
 from __future__ import annotations
 
+import ctypes
+from pathlib import Path
+
 import numpy as np
 
 from robots.course import Block
 
+SOURCE = Path(__file__).with_name("height_query.c")
+
+
+class _HeightMapArgs(ctypes.Structure):
+    """``wbc_height_map`` of height_query.c: the blocks' arrays and a scratch row, made once."""
+
+    _fields_ = [(name, ctypes.c_void_p) for name in ("box_c", "box_h", "disc_c", "disc_r", "tops")] \
+        + [("nb", ctypes.c_long), ("nd", ctypes.c_long), ("sd", ctypes.c_void_p)]
+
+
+_COMPILED: list = []
+
+
+def _compiled_query():
+    """height_query.c compiled (once, cached), or None without a C compiler or a usable cache (the
+    map then queries in numpy)."""
+    if not _COMPILED:
+        from robots.errors import WaiterError
+        from wbc.codegen import CompileError, compile_source
+
+        try:
+            lib = ctypes.CDLL(str(compile_source(SOURCE, notice=False)[0]))
+            lib.wbc_height_query.restype = None
+            lib.wbc_height_query.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_void_p]
+        except (CompileError, WaiterError, OSError, AttributeError):
+            lib = None
+        _COMPILED.append(lib)
+    return _COMPILED[0]
+
 
 class HeightMap:
-    """Heights and edge distances of the blocks of a course, for many points at once (n x 2 arrays)."""
+    """Heights and edge distances of the blocks of a course, for many points at once (n x 2 arrays):
+    in one compiled call when a C compiler is there (height_query.c; ``compiled = False``: numpy),
+    else in numpy, the same values either way."""
 
-    def __init__(self, blocks: tuple[Block, ...]) -> None:
+    def __init__(self, blocks: tuple[Block, ...], compiled: bool = True) -> None:
         boxes = [b for b in blocks if b.shape == "box"]
         discs = [b for b in blocks if b.shape == "disc"]
         self._box_c = np.array([b.center for b in boxes], float).reshape(-1, 2)
@@ -36,6 +70,12 @@ class HeightMap:
         self._disc_c = np.array([b.center for b in discs], float).reshape(-1, 2)
         self._disc_r = np.array([b.size[0] for b in discs], float)
         self._tops = np.array([b.height for b in boxes] + [b.height for b in discs], float)
+        self._lib = _compiled_query() if compiled else None
+        if self._lib is not None:
+            self._scratch = np.zeros(max(1, self._tops.size))
+            self._args = _HeightMapArgs(*(a.ctypes.data for a in (self._box_c, self._box_h, self._disc_c, self._disc_r, self._tops)),
+                                        len(self._box_c), len(self._disc_r), self._scratch.ctypes.data)
+            self._ref = ctypes.byref(self._args)
 
     def _signed(self, xy: np.ndarray) -> np.ndarray:
         """Signed distances (blocks x n, boxes then discs; < 0 inside) to each block's outline (the
@@ -52,7 +92,13 @@ class HeightMap:
         (m) to the outline of the nearest block higher than that ground (a face beside the point),
         and the distance inside the outline of the block it stands on (inf for both without such a
         block)."""
-        sd = self._signed(np.atleast_2d(np.asarray(xy, float)))
+        xy = np.atleast_2d(np.asarray(xy, float))
+        if self._lib is not None:
+            xy = np.ascontiguousarray(xy)
+            out = np.empty((3, xy.shape[0]))
+            self._lib.wbc_height_query(self._ref, xy.ctypes.data, xy.shape[0], out.ctypes.data)
+            return out[0], out[1], out[2]
+        sd = self._signed(xy)
         ground = np.where(sd < 0.0, self._tops[:, None], 0.0).max(axis=0, initial=0.0)
         higher = self._tops[:, None] > ground + 1e-9
         face = np.where(higher, sd, np.inf).min(axis=0, initial=np.inf)

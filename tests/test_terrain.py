@@ -80,3 +80,22 @@ def test_a_swings_feet_chosen_together_are_each_ones_choice():
     for (xy, z), row in zip(together, nominal):
         xy1, z1 = alone.choose(row)
         assert np.array_equal(xy, xy1) and z == z1
+
+
+def test_the_compiled_query_is_the_numpy_query_to_the_bit():
+    """The height map's one compiled call (height_query.c) against its numpy path: heights, face and
+    top distances the same on 20,000 random points over the course (on, beside and between the
+    blocks, the points on outlines included), on the empty map, and in one point's query."""
+    blocks = paper_course().blocks
+    compiled, numpy_path = HeightMap(blocks), HeightMap(blocks, compiled=False)
+    assert compiled._lib is not None and numpy_path._lib is None
+    rng = np.random.default_rng(1)
+    pts = np.column_stack([rng.uniform(-0.7, 0.7, 20000), rng.uniform(-4.6, 0.1, 20000)])
+    b = BLOCKS["plate_1"]
+    pts[:4] = [(b.center[0] + b.size[0] / 2, b.center[1]), (b.center[0], b.center[1] - b.size[1] / 2), b.center, (9.0, 9.0)]
+    got, want = compiled.query(pts), numpy_path.query(pts)
+    assert all(np.array_equal(g, w) for g, w in zip(got, want))
+    assert np.count_nonzero(got[0]) > 1000 and np.isfinite(got[1]).sum() > 1000 and np.isfinite(got[2]).sum() > 1000
+    assert all(np.array_equal(g, w) for g, w in zip(compiled.query(pts[7]), numpy_path.query(pts[7])))
+    empty = [x.tolist() for x in HeightMap((), compiled=True).query(pts[:3])]
+    assert empty == [[0.0] * 3, [np.inf] * 3, [np.inf] * 3]
