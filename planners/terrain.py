@@ -45,10 +45,10 @@ def _compiled_query():
     map then queries in numpy)."""
     if not _COMPILED:
         from robots.errors import WaiterError
-        from wbc.codegen import CompileError, compile_source
+        from wbc.codegen import CompileError, load_source
 
         try:
-            lib = ctypes.CDLL(str(compile_source(SOURCE, notice=False)[0]))
+            lib = load_source(SOURCE, notice=False)
             lib.wbc_height_query.restype = None
             lib.wbc_height_query.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_void_p]
         except (CompileError, WaiterError, OSError, AttributeError):

@@ -18,6 +18,7 @@ read-only, unsafe), the function falls back to CasADi's VM with a warning that s
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
 import shutil
@@ -210,6 +211,18 @@ def compile_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -
     lib, cached = _cached_library(cc, src, src.stem, link, f"legged-waiter: compiling {src.name} into {{dir}} (once)" if notice else "",
                                   SOURCE_CFLAGS)
     return lib, time.perf_counter() - t0, cached
+
+
+_LOADED: dict[tuple, ctypes.CDLL] = {}
+
+
+def load_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -> ctypes.CDLL:
+    """:func:`compile_source` of ``src`` loaded (once per process: later calls return the same
+    library). Raises :class:`CompileError`, or OSError when the library does not load."""
+    key = (Path(src), tuple(link))
+    if key not in _LOADED:
+        _LOADED[key] = ctypes.CDLL(str(compile_source(src, link, notice)[0]))
+    return _LOADED[key]
 
 
 class BufferedFunction:

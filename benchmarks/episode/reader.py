@@ -41,11 +41,10 @@ def compiled_sim_io() -> tuple[ctypes.CDLL, dict[str, int]] | None:
     numpy and the bindings)."""
     global _COMPILED
     if _COMPILED is None:
-        from wbc.codegen import CompileError, compile_source
+        from wbc.codegen import CompileError, load_source
 
         try:
-            path, _, _ = compile_source(SOURCE, notice=False)
-            lib = ctypes.CDLL(str(path))
+            lib = load_source(SOURCE, notice=False)
             found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
             mj = ctypes.CDLL(str(found[0]))
             functions = {name: ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in MUJOCO_FUNCTIONS}

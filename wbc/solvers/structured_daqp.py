@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ..codegen import compile_source, daqp_link
+from ..codegen import daqp_link, load_source
 
 SOURCE = Path(__file__).with_name("structured_daqp.c")
 _LIBRARY: ctypes.CDLL | None = None
@@ -45,8 +45,7 @@ def hessian_blocks(sparsity: ca.Sparsity) -> np.ndarray:
 def _library() -> ctypes.CDLL:
     global _LIBRARY
     if _LIBRARY is None:
-        path, _, _ = compile_source(SOURCE, daqp_link())
-        lib = ctypes.CDLL(str(path))
+        lib = load_source(SOURCE, daqp_link())
         ptr = ctypes.c_void_p
         lib.wbc_ldp_new.restype = ptr
         lib.wbc_ldp_new.argtypes = [ctypes.c_int, ctypes.c_int, ptr, *([ptr] * 9), ctypes.c_double, ctypes.c_int]
