@@ -127,6 +127,75 @@ def test_the_loop_stops_on_a_drop_as_the_status_defines_it():
     _stop_and_status_agree(ep, s, "drop")
 
 
+def test_the_compiled_step_tests_each_state_for_the_stop_events_as_numpy_does():
+    """The stepper's compiled call tests each state it reads for the stop events (sim_io.c): over an
+    episode that falls and one that drops, its bits are numpy's stop_events of the same log rows
+    (with their event among them), and an episode on the Python path (the bindings, numpy's look
+    at the rows) stops at the same tick for the same reason."""
+    from robots import Robot
+    from benchmarks.episode.reader import SimReader
+    from benchmarks.episode.stepper import SimStepper
+    from benchmarks.episode.stop import STOP_EVENTS
+
+    class Limp(PDStand):
+        def step(self, estimate, refs, contact):
+            self.out.tau[:] = 0.0
+            return self.out
+
+    def flipper(robot):
+        return PDStand(robot, kick=(robot.joint_names.index("wrist_flexion"), 0.2, 0.6, 60.0))
+
+    cfg = load_config(None, ["scenario.name=stand", "scenario.duration=3.0", *VM])
+    for factory, event in ((Limp, "fall"), (flipper, "drop")):
+        ends = []
+        for compiled in (True, False):
+            ep = Episode(cfg, controller=factory(Robot()))
+            if not compiled:
+                ep.reader = SimReader(ep.scene, compiled=False)
+                ep.stepper = SimStepper(ep.reader, ep.log, ep.estimate, ep.substeps, compiled=False, stop=ep.stop)
+            assert ep.stepper.compiled is compiled
+            s = ep.run()
+            ends.append((ep.log.n, s["stop_reason"]))
+            if compiled:
+                n = ep.log.n
+                bits = ep.stepper.stop_bits(0, n)
+                numpy_bits = SimStepper(ep.reader, ep.log, ep.estimate, ep.substeps, compiled=False, stop=ep.stop).stop_bits(0, n)
+                assert np.array_equal(bits, numpy_bits)
+                mask = 1 << STOP_EVENTS.index(event)
+                assert not bits[0] and (bits[n - STOP_CHECK_TICKS : n] & mask).any()
+        assert ends[0] == ends[1] and ends[0][1] == event and ends[0][0] < 3000
+
+
+def test_the_run_log_rows_are_the_arrays_each_tick_handed_back_whether_or_not_they_stay_the_same():
+    """The stepper's call copies a tick's rows of the arrays the planner and the controller hand back
+    while they stay the same arrays; a controller that hands back new arrays (here from tick 50 on, a
+    new output each tick) has its rows written from those, and every row is the torque it returned."""
+    from robots import Robot
+
+    class Fresh(PDStand):
+        def __init__(self, robot) -> None:
+            super().__init__(robot)
+            self.given: list[np.ndarray] = []
+
+        def step(self, estimate, refs, contact):
+            out = super().step(estimate, refs, contact)
+            if estimate.t >= 0.05 - 1e-9:
+                out = ControlOutput(out.tau.copy())
+            self.given.append(out.tau.copy())
+            return out
+
+    cfg = load_config(None, ["scenario.name=stand", "scenario.duration=0.2", *VM])
+    ep = Episode(cfg, controller=Fresh(Robot()))
+    assert ep.stepper.compiled
+    ep.run(keep_log=True)
+    assert ep._bound is False and ep.stepper.out.n_control == 0  # bound at the first tick, let go at tick 50
+    given = np.array(ep.controller.given)
+    assert given.shape[0] == ep.log.n == 200 and np.ptp(given[:, 0]) > 0
+    assert np.array_equal(ep.log.data["tau"][: ep.log.n], given)
+    q = ep.log.data["q"][: ep.log.n]
+    assert np.array_equal(q[:, 7:], ep.log.data["qpos"][: ep.log.n, ep.reader.smap.qpos_index[7:]])
+
+
 def test_the_loop_breakdown_times_every_part_once_per_tick_within_the_loop_wall_time():
     """`waiter phases`: each part of the tick timed once a tick (the simulator's step and the
     stepper's rows once per step, mj_step1 and the read once per state: the first tick's and one per

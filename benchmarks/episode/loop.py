@@ -27,7 +27,7 @@ from .perturb import Perturbations
 from .reader import SimReader
 from .recorder import TIMINGS, RunLog, save_log
 from .stepper import SimStepper
-from .stop import StopRule, tilt_angle
+from .stop import StopRule
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..config import Config
@@ -119,11 +119,10 @@ class Episode:
         duration = cfg.scenario.duration or (self.planner.duration + SETTLE_S if self.planner.duration else STAND_DURATION_S)
         self.n_ticks = max(1, int(round(duration / self.dt)))
         self.log = RunLog(self.n_ticks, scene, robot.nq, robot.nv)
-        self.stepper = SimStepper(self.reader, self.log, self.estimate, self.substeps)
-        self._prepared = -1  # the tick whose start the stepper has made
         self.stop = StopRule(obj.side, cfg.scenario.name)
-        D = self.log.data
-        self._stop_rows = (D["qpos"], D["tray_mat"].reshape(-1, 3, 3), D["tray_pos"], D["wall_contact"])
+        self.stepper = SimStepper(self.reader, self.log, self.estimate, self.substeps, stop=self.stop)
+        self._prepared = -1  # the tick whose start the stepper has made
+        self._bound: tuple | bool | None = None  # the arrays whose log rows the stepper copies (False: none)
         self._pushes = self._push_schedule()
         self.planner.reset(self.estimate)
         self.controller.reset(self.estimate)
@@ -179,7 +178,15 @@ class Episode:
         t3 = time.perf_counter()
         sim = stepper.out
         read = sim.read_s
-        self.log.record(k, t, est, refs, contact, out, sim.wall, (read + t3 - t0, read + t1 - t0, t2 - t1, t3 - t2, out.solve_time_s))
+        times = (read + t3 - t0, read + t1 - t0, t2 - t1, t3 - t2, out.solve_time_s)
+        bound = self._bound
+        if bound and refs is bound[0] and contact is bound[1] and out is bound[2] and refs.vector is bound[3] \
+                and contact.stance is bound[4] and out.tau is bound[5] and out.tray_forces is bound[6] \
+                and out.ground_forces is bound[7] and out.base_force_estimate is bound[8]:
+            self.log.record_times(k, t, out, sim.wall, times)  # the stepper's call copies the rest of the row
+        else:
+            self.log.record(k, t, est, refs, contact, out, sim.wall, times)
+            self._bind_rows(refs, contact, out)
         if self._info is not None:
             info = self._info
             info.k, info.t, info.refs, info.contact, info.output = k, t, refs, contact, out
@@ -189,6 +196,19 @@ class Episode:
             self._apply_pushes(k)
         stepper.advance(k)
         self._prepared = k + 1
+
+    def _bind_rows(self, refs, contact, out) -> None:
+        """Let the stepper's call copy the run log's rows of this tick's arrays from the next tick on
+        (its first call after this tick's row), as long as the planner and the controller hand back
+        the same arrays (checked every tick); not with hooks, which run after the row is written."""
+        if self._bound is None and not self.hooks and self.stepper.bind_control(
+                self.log.control_rows(self.estimate, refs, contact, out)):
+            self._bound = (refs, contact, out, refs.vector, contact.stance, out.tau, out.tray_forces, out.ground_forces,
+                           out.base_force_estimate)
+            return
+        if self._bound:  # the arrays changed: their rows stay on the Python side from now on
+            self.stepper.bind_control(())
+        self._bound = False
 
     def _apply_pushes(self, k: int) -> None:
         for start, end, force in self._pushes:
@@ -203,12 +223,7 @@ class Episode:
             return True
         if (k + 1) % STOP_CHECK_TICKS and k + 1 < self.n_ticks:
             return False
-        a, b = max(0, k + 1 - STOP_CHECK_TICKS), k + 1
-        qpos, tray_mat, tray_pos, wall_contact = self._stop_rows
-        obj, base = self.scene.object_qpos, self.scene.base_qpos
-        q = qpos[a:b]
-        rel = np.einsum("tji,tj->ti", tray_mat[a:b], q[:, obj : obj + 3] - tray_pos[a:b])
-        return bool(self.stop.terminal(rel, q[:, base + 2], tilt_angle(q[:, base + 3 : base + 7]), wall_contact[a:b]))
+        return bool(self.stop.terminal(self.stepper.stop_bits(max(0, k + 1 - STOP_CHECK_TICKS), k + 1)))
 
     def run(self, log_path: str | None = None, keep_log: bool = False) -> EpisodeResult:
         """Run every tick (or until the stop rule), then summarise; ``log_path`` saves the run log."""

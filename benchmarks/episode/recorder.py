@@ -92,29 +92,34 @@ class RunLog:
         for dst, src in self.state_rows:
             dst[i] = src
 
+    def control_rows(self, est, refs, contact, out) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(log array, source) pairs of this tick's measured state, references and controller output:
+        what :meth:`record` copies into row i (the stepper copies them itself when it can)."""
+        rows = [(self._q, est.q), (self._v, est.v), (self._com, est.terms.com), (self._feet, est.terms.feet),
+                (self._refs, refs.vector[TIME_ONLY]), (self._tau, out.tau), (self._stance, contact.stance),
+                (self._contact, est.foot_contact)]
+        rows += [(dst, src) for dst, src in ((self._tray_f, out.tray_forces), (self._ground_f, out.ground_forces),
+                                             (self._obs, out.base_force_estimate)) if src is not None]
+        return rows
+
     def record(self, i: int, t: float, est, refs, contact, out, wall: bool, times_s) -> None:
         """Row ``i``: this tick's measured state, references and controller output (the simulator's
         state of the row: :meth:`record_state`)."""
+        for dst, src in self.control_rows(est, refs, contact, out):
+            dst[i] = src
+        self._record_times(i, t, out, wall, times_s)
+
+    def _record_times(self, i: int, t: float, out, wall: bool, times_s) -> None:
+        """Row ``i``'s time, wall flag, QP status and timings (:meth:`record` without the
+        :meth:`control_rows`)."""
         self._t[i] = t
-        self._q[i] = est.q
-        self._v[i] = est.v
-        self._com[i] = est.terms.com
-        self._feet[i] = est.terms.feet
-        self._refs[i] = refs.vector[TIME_ONLY]
-        if out.tray_forces is not None:
-            self._tray_f[i] = out.tray_forces
-        if out.ground_forces is not None:
-            self._ground_f[i] = out.ground_forces
-        self._tau[i] = out.tau
-        self._stance[i] = contact.stance
-        self._contact[i] = est.foot_contact
         self._wall[i] = wall
-        if out.base_force_estimate is not None:
-            self._obs[i] = out.base_force_estimate
         self._status[i] = not out.success
         for arr, v in zip(self._times, times_s):
             arr[i] = v * 1e6
         self.n = i + 1
+
+    record_times = _record_times
 
     def after_step(self, i: int) -> None:
         """Row ``i`` of :attr:`step_rows` (the step just taken)."""

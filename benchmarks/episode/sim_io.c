@@ -1,6 +1,8 @@
 /* The simulator's side of a control tick in one call each: the state read (benchmarks/episode/
  * reader.py, SimReader.read) and the step between two ticks (benchmarks/episode/stepper.py,
- * SimStepper), so that a tick crosses from Python into C once for the simulator, not a dozen times.
+ * SimStepper), so that a tick crosses from Python into C once for the simulator, not a dozen times;
+ * the step's call also copies the run log's rows of the tick and tests each state for the stop
+ * rule's events (stop.py).
  *
  * wbc_read_state: MuJoCo's (qpos, qvel) into Pinocchio's (q, v), the feet's touchdown flags and the
  * wall flag.
@@ -53,7 +55,9 @@ int wbc_read_state(const wbc_reader *r) {
     return wall;
 }
 
-/* wbc_advance: the rest of MuJoCo's step from the actuation the tick wrote (mj_step2, then
+/* wbc_advance: the run log's rows of the tick's own arrays when they are bound (row i of each
+ * "control" copy: the measured state, the references, the controller's output, which the step
+ * does not change), the rest of MuJoCo's step from the actuation the tick wrote (mj_step2, then
  * mj_step for the remaining substeps), the run log's rows of that step (row i of each "after"
  * copy), then wbc_prepare of the next tick: mj_step1 (kinematics and contact detection of the new
  * state), the state read and the log's rows of that state (row i + 1 of each "before" copy, if
@@ -70,12 +74,38 @@ typedef void (*mj_step_fn)(const void *model, void *data);
 typedef void (*mj_error_fn)(const char *message);
 
 typedef struct {
-    const double *src;
-    double *dst; /* row i of a log array: dst + i * n */
-    long n;
+    const char *src;
+    char *dst; /* row i of a log array: dst + i * n */
+    long n;    /* bytes */
 } wbc_row_copy;
 
 #define WBC_ERROR_SIZE 1024
+
+/* The stop rule's events of one state (benchmarks/episode/stop.py, stop_events; the bits of
+ * STOP_EVENTS' order: 1 drop, 2 fall, 4 wall contact), from the values the log's state row copies:
+ * the object's CoM in the tray contact frame (R_tray' (p_obj - p_tray), summed as numpy's einsum
+ * sums it), the base's height and tilt (acos of the body z axis' world z component, clipped), the
+ * wall flag. */
+typedef struct {
+    unsigned char *events;            /* out: row i's bits (one byte a row) */
+    const double *tray_pos, *tray_mat; /* the tray contact site's position and rotation (row-major) in MjData */
+    long obj_qpos, base_qpos;         /* the object's and the base's free joint in qpos */
+    double tray_half_side, side;      /* a drop: |x| or |y| beyond the tray's half side, z below 0 or above a side */
+    double min_height, max_tilt;      /* a fall: the base below min_height (m) or tilted more than max_tilt (rad) */
+} wbc_stop_test;
+
+static unsigned char stop_bits(const wbc_stop_test *t, const double *qpos, long wall) {
+    const double *o = qpos + t->obj_qpos, *p = t->tray_pos, *R = t->tray_mat, *b = qpos + t->base_qpos;
+    double d[3] = {o[0] - p[0], o[1] - p[1], o[2] - p[2]}, rel[3];
+    for (int i = 0; i < 3; ++i) rel[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
+    double c = 1.0 - 2.0 * (b[4] * b[4] + b[5] * b[5]);
+    double tilt = acos(c < -1.0 ? -1.0 : c > 1.0 ? 1.0 : c);
+    unsigned char bits = 0;
+    if (fabs(rel[0]) > t->tray_half_side || fabs(rel[1]) > t->tray_half_side || rel[2] < 0.0 || rel[2] > t->side) bits |= 1;
+    if (b[2] < t->min_height || tilt > t->max_tilt) bits |= 2;
+    if (wall) bits |= 4;
+    return bits;
+}
 
 typedef struct {
     wbc_reader reader;
@@ -83,12 +113,13 @@ typedef struct {
     void *data;
     mj_step_fn step1, step2, step;
     long substeps;
-    const wbc_row_copy *before, *after;
-    long n_before, n_after, rows;
+    const wbc_row_copy *before, *after, *control;
+    long n_before, n_after, n_control, rows;
     double step_s, step1_s, read_s; /* out: the last step's (mj_step2 and the substeps), mj_step1's, the read's durations (s) */
     long wall;                       /* out: the last read's wall flag */
     mj_error_fn *user_error;         /* MuJoCo's mju_user_error */
     char error[WBC_ERROR_SIZE];      /* out: MuJoCo's message when a call returns -1 */
+    wbc_stop_test stop;              /* the stop rule's events of each state row (stop.events NULL: none) */
 } wbc_stepper;
 
 static _Thread_local jmp_buf mujoco_error_jump;
@@ -107,7 +138,7 @@ static double monotonic_s(void) { /* the clock of Python's time.perf_counter on 
 }
 
 static void copy_rows(const wbc_row_copy *c, long count, long i) {
-    for (long k = 0; k < count; ++k) memcpy(c[k].dst + i * c[k].n, c[k].src, (size_t)c[k].n * sizeof(double));
+    for (long k = 0; k < count; ++k) memcpy(c[k].dst + i * c[k].n, c[k].src, (size_t)c[k].n);
 }
 
 static void prepare(wbc_stepper *s, long i) {
@@ -118,10 +149,14 @@ static void prepare(wbc_stepper *s, long i) {
     double t2 = monotonic_s();
     s->step1_s = t1 - t0;
     s->read_s = t2 - t1;
-    if (i < s->rows) copy_rows(s->before, s->n_before, i);
+    if (i < s->rows) {
+        copy_rows(s->before, s->n_before, i);
+        if (s->stop.events) s->stop.events[i] = stop_bits(&s->stop, s->reader.qpos, s->wall);
+    }
 }
 
 static void advance(wbc_stepper *s, long i) {
+    copy_rows(s->control, s->n_control, i);
     double t0 = monotonic_s();
     s->step2(s->model, s->data);
     for (long k = 1; k < s->substeps; ++k) s->step(s->model, s->data);

@@ -69,11 +69,25 @@ def stop_events(rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall
                 side: float, scenario: str) -> dict[str, np.ndarray]:
     """The events of :data:`STOP_EVENTS` (those of :func:`failure_events` but the slip), per tick."""
     dropped = (np.abs(rel[:, 0]) > TRAY_HALF_SIDE) | (np.abs(rel[:, 1]) > TRAY_HALF_SIDE) | (rel[:, 2] < 0.0) | (rel[:, 2] > side)
-    if scenario == "stand":
-        fallen = (base_z < STAND_MIN_HEIGHT_M) | (base_tilt > np.deg2rad(STAND_MAX_TILT_DEG))
-    else:
-        fallen = (base_z < FALL_HEIGHT_M) | (base_tilt > np.deg2rad(FALL_TILT_DEG))
+    min_height, max_tilt = fall_limits(scenario)
+    fallen = (base_z < min_height) | (base_tilt > max_tilt)
     return {"drop": dropped, "fall": fallen, "wall_contact": np.asarray(wall, bool)}
+
+
+def fall_limits(scenario: str) -> tuple[float, float]:
+    """(the lowest base height (m), the largest tilt (rad)) before ``scenario``'s robot has fallen."""
+    if scenario == "stand":
+        return STAND_MIN_HEIGHT_M, float(np.deg2rad(STAND_MAX_TILT_DEG))
+    return FALL_HEIGHT_M, float(np.deg2rad(FALL_TILT_DEG))
+
+
+def stop_bits(events: dict[str, np.ndarray]) -> np.ndarray:
+    """:func:`stop_events` packed one byte a tick: bit k set when ``STOP_EVENTS[k]`` holds (1 drop,
+    2 fall, 4 wall contact), as the episode's compiled step writes them (sim_io.c, ``stop_bits``)."""
+    bits = np.zeros(len(events[STOP_EVENTS[0]]), np.uint8)
+    for k, name in enumerate(STOP_EVENTS):
+        bits |= events[name].astype(np.uint8) << k
+    return bits
 
 
 class StopRule:
@@ -99,11 +113,18 @@ class StopRule:
             self.reason = f"{CONTROLLER_STOPPED}: failed QP ticks in a row for {wall_time - self.failing_since:.1f} s of wall time"
         return self.reason
 
-    def terminal(self, rel: np.ndarray, base_z: np.ndarray, base_tilt: np.ndarray, wall: np.ndarray) -> str:
-        """The first stop event among the given rows (``rel`` etc. as in :func:`failure_events`), or ""."""
-        ev = stop_events(rel, base_z, base_tilt, wall, self.side, self.scenario)
-        for name in STOP_EVENTS:
-            if ev[name].any():
+    def limits(self) -> tuple[float, float, float, float]:
+        """The thresholds of :func:`stop_events` for this episode: the tray's half side, the object's
+        side (a drop), the lowest base height and the largest tilt (rad; a fall)."""
+        return (TRAY_HALF_SIDE, self.side, *fall_limits(self.scenario))
+
+    def terminal(self, bits: np.ndarray) -> str:
+        """The first stop event among the given ticks' :func:`stop_bits` (in :data:`STOP_EVENTS`'
+        order), or ""."""
+        if not bits.any():
+            return ""
+        for k, name in enumerate(STOP_EVENTS):
+            if (bits & (1 << k)).any():
                 self.reason = name
                 return name
         return ""

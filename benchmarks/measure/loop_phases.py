@@ -3,9 +3,11 @@
 The episode of the config (the default course unless told) runs as `waiter run` runs it, with a
 timer around each part of :meth:`benchmarks.episode.loop.Episode.tick` and of the loop around it:
 MuJoCo's ``mj_step1`` and the rest of its step, the state read (these three timed inside the
-stepper's call, :mod:`benchmarks.episode.stepper`), the rest of that call (the run log's rows of the
-simulator), the estimate (the measurement noise and the robot terms), the planner, the controller's
-step, the run log's row, the pushes and hooks, the stop rule, and what is left: the loop's own
+stepper's call, :mod:`benchmarks.episode.stepper`), the rest of that call (the run log's rows it
+copies: the simulator's, and the tick's own arrays once they are bound; the stop rule's test of
+each state), the estimate (the measurement noise and the robot terms), the planner, the
+controller's step, the run log's row (what the loop writes of it), the pushes and hooks, the stop
+rule, and what is left: the loop's own
 Python, the timers' calls and the actuation's write. Per part: the mean per tick, the median and
 p99 of its calls (us), and the share of the loop's wall time. Each timer adds about 0.1-0.3 us to the loop; the real-time
 factor printed is the timed loop's, so it is a little below `waiter run`'s.
@@ -64,7 +66,8 @@ def measure(cfg) -> dict:
     ep.estimate.update = _timed(ep.estimate.update, noise_and_terms)
     ep.planner.update = _timed(ep.planner.update, parts["planner"])
     ep.controller.step = _timed(ep.controller.step, parts["controller.step"])
-    ep.log.record = _timed(ep.log.record, parts["run log row"])
+    ep.log.record = _timed(ep.log.record, parts["run log row"])  # a tick writes its row by one of the two
+    ep.log.record_times = _timed(ep.log.record_times, parts["run log row"])
     ep._apply_pushes = _timed(ep._apply_pushes, parts["pushes + hooks"])
     ep.hooks = [_timed(h, parts["pushes + hooks"]) for h in ep.hooks]
     ep._should_stop = _timed(ep._should_stop, parts["stop rule"])
