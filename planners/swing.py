@@ -1,8 +1,46 @@
-"""Swing-foot reference: two cubic splines, lift then lower, each half of the swing (paper IV-B)."""
+"""Swing-foot reference: two cubic splines, lift then lower, each half of the swing (paper IV-B).
+
+A planner's swing tables (:func:`swing_tables` at sorted sample times) are made in one compiled
+call when a C compiler is there (``swing_table.c``: numpy's products and sums in numpy's order, so
+the same values to the bit), else in numpy."""
 
 from __future__ import annotations
 
+import ctypes
+from pathlib import Path
+
 import numpy as np
+
+SOURCE = Path(__file__).with_name("swing_table.c")
+
+
+class _SwingTimesArgs(ctypes.Structure):
+    """``wbc_swing_times`` of swing_table.c: the addresses of a :class:`SwingTimes`' arrays."""
+
+    _fields_ = [(name, ctypes.c_void_p) for name in ("b0", "b1", "b2", "lift1", "lift2", "lift3", "lower1", "lower2", "lower3",
+                                                       "late_s")] \
+        + [(name, ctypes.c_long) for name in ("samples", "first_down", "last_before", "first_late")] \
+        + [(name, ctypes.c_double) for name in ("T", "T2", "h2", "h3")]
+
+
+_COMPILED: list = []
+
+
+def _compiled_tables():
+    """swing_table.c compiled (once, cached), or None without a C compiler or a usable cache."""
+    if not _COMPILED:
+        from robots.errors import WaiterError
+        from wbc.codegen import CompileError, load_source
+
+        try:
+            lib = load_source(SOURCE, notice=False)
+            lib.wbc_swing_tables.restype = None
+            lib.wbc_swing_tables.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_double,
+                                             ctypes.c_double, ctypes.c_void_p]
+        except (CompileError, WaiterError, OSError, AttributeError):
+            lib = None
+        _COMPILED.append(lib)
+    return _COMPILED[0]
 
 
 class SwingTimes:
@@ -10,9 +48,10 @@ class SwingTimes:
     ``ts`` alone (the smoothstep's polynomials, the powers of the time into each half, which samples
     are before, in the lift, in the lowering and past the end): a planner whose swings share their
     length and sample times makes it once, and each swing is then a few array operations (the same
-    values). Sorted times (a planner's ticks) select those parts as slices, others as masks."""
+    values). Sorted times (a planner's ticks) select those parts as slices, others as masks; with
+    ``compiled`` (and a C compiler) the tables at sorted times are made by swing_table.c."""
 
-    def __init__(self, T: float, ts: np.ndarray) -> None:
+    def __init__(self, T: float, ts: np.ndarray, compiled: bool = True) -> None:
         ts = np.asarray(ts, float)
         self.T, self.ts = T, ts
         self.h = h = T / 2.0
@@ -20,7 +59,8 @@ class SwingTimes:
         x = (tc / T)[:, None]
         self.smooth = (10 * x**3 - 15 * x**4 + 6 * x**5, 30 * x**2 - 60 * x**3 + 30 * x**4, 60 * x - 180 * x**2 + 120 * x**3)
         up, before, late = tc < h, ts <= 0.0, ts > T
-        if ts.size < 2 or bool(np.all(ts[1:] >= ts[:-1])):  # sorted: each part is a run of samples
+        ordered = ts.size < 2 or bool(np.all(ts[1:] >= ts[:-1]))
+        if ordered:  # each part is a run of samples
             n = ts.size
             first_down, last_before, first_late = int(up.sum()), int(before.sum()), n - int(late.sum())
             up, before, late = slice(0, first_down), slice(0, last_before), slice(first_late, n)
@@ -32,6 +72,32 @@ class SwingTimes:
         self.lift = (lift, lift**2, lift**3)
         self.lower = (lower, lower**2, lower**3)
         self.late_s = ts[late] - T
+        self._lib = _compiled_tables() if compiled and ordered else None
+        if self._lib is not None:
+            arrays = [np.ascontiguousarray(a[:, 0]) for a in self.smooth] + [np.ascontiguousarray(a) for a in (*self.lift, *self.lower)]
+            arrays.append(np.ascontiguousarray(self.late_s))
+            self._keep = arrays  # the C side holds their addresses
+            self._args = _SwingTimesArgs(*(a.ctypes.data for a in arrays), n, first_down, last_before, first_late,
+                                         T, T**2, h**2, h**3)
+            self._ref = ctypes.byref(self._args)
+            self._feet = np.zeros((2, 0, 3))  # the ends of the feet of a call, copied in (its address taken once)
+
+    def _tables(self, starts: np.ndarray, ends: np.ndarray, height: float, descent_speed: float) -> np.ndarray:
+        """The compiled :func:`swing_tables` (k x 3 x 3 x samples, before its transposition)."""
+        k = starts.shape[0]
+        if self._feet.shape[1] < k:
+            self._feet = np.zeros((2, k, 3))
+            self._feet_at = (self._feet.ctypes.data, self._feet[1].ctypes.data)
+        self._feet[0, :k], self._feet[1, :k] = starts, ends
+        out = np.empty((k, 3, 3, self.ts.size))
+        self._lib.wbc_swing_tables(self._ref, *self._feet_at, k, height, descent_speed,
+                                   ctypes.addressof(ctypes.c_char.from_buffer(out)))  # a new array's address, cheaper than out.ctypes
+        return out
+
+    @property
+    def compiled(self) -> bool:
+        """Whether :func:`swing_tables` at these times is the compiled call (else numpy)."""
+        return self._lib is not None
 
     def matches(self, T: float, ts: np.ndarray) -> bool:
         return T == self.T and (ts is self.ts or (ts.shape == self.ts.shape and bool(np.array_equal(ts, self.ts))))
@@ -65,6 +131,8 @@ def swing_tables(starts: np.ndarray, ends: np.ndarray, height: float, T: float, 
     if times is None or not times.matches(T, ts):
         times = SwingTimes(T, ts)
     k = starts.shape[0]
+    if times.compiled and starts.shape == ends.shape == (k, 3) and k and times.ts.size:
+        return times._tables(starts, ends, height, descent_speed).transpose(0, 3, 1, 2)
     out = np.empty((k, 3, 3, times.ts.size))  # foot, position / velocity / acceleration, xyz, sample
     pos, vel, acc = out[:, 0], out[:, 1], out[:, 2]
     apex = (np.maximum(starts[:, 2], ends[:, 2]) + height)[:, None]

@@ -93,10 +93,11 @@ class HeightMap:
         and the distance inside the outline of the block it stands on (inf for both without such a
         block)."""
         xy = np.atleast_2d(np.asarray(xy, float))
-        if self._lib is not None:
-            xy = np.ascontiguousarray(xy)
+        if self._lib is not None and xy.size:
+            xy = np.array(xy, order="C")  # a writable copy: its address through ctypes.c_char, cheaper than xy.ctypes
             out = np.empty((3, xy.shape[0]))
-            self._lib.wbc_height_query(self._ref, xy.ctypes.data, xy.shape[0], out.ctypes.data)
+            at = ctypes.addressof
+            self._lib.wbc_height_query(self._ref, at(ctypes.c_char.from_buffer(xy)), xy.shape[0], at(ctypes.c_char.from_buffer(out)))
             return out[0], out[1], out[2]
         sd = self._signed(xy)
         ground = np.where(sd < 0.0, self._tops[:, None], 0.0).max(axis=0, initial=0.0)

@@ -119,6 +119,25 @@ def test_a_swing_from_shared_sample_times_is_the_same_swing():
     assert np.array_equal(other[0], swing_trajectory(start, end, 0.05, 0.1, ts.copy())[0])
 
 
+def test_the_compiled_swing_tables_are_numpys_to_the_bit():
+    """swing_table.c against numpy on the same sample times (before the start, both halves, past the
+    end): two feet at a time, 200 random swings, every position, velocity and acceleration the same
+    to the bit (numpy's operations in numpy's order, no fused multiply-add)."""
+    from planners.swing import swing_tables
+
+    rng = np.random.default_rng(5)
+    for T, ts in ((0.115, np.arange(-3, 180) * DT), (0.1, np.arange(0, 160) * DT), (0.2, np.arange(-5, 150) * DT)):
+        fast, slow = SwingTimes(T, ts), SwingTimes(T, ts, compiled=False)
+        assert fast.compiled and not slow.compiled
+        for _ in range(200):
+            starts, ends = rng.normal(size=(2, 3)) * 0.3, rng.normal(size=(2, 3)) * 0.3
+            height, descent = rng.uniform(0.02, 0.1), rng.uniform(0.1, 0.3)
+            a = swing_tables(starts, ends, height, T, ts, descent, times=fast)
+            b = swing_tables(starts, ends, height, T, ts, descent, times=slow)
+            assert a.shape == b.shape == (2, ts.size, 3, 3) and np.array_equal(a, b)
+        assert np.ptp(a[:, :, 2, 2]) > 0 and (a[:, :, 1, 2] == -descent).any() == (ts.max() > T)
+
+
 def test_a_swing_at_unsorted_times_is_the_same_swing_sample_by_sample():
     """Sorted sample times pick the swing's parts (before, lift, lowering, late) as runs of samples;
     the same times in any order give every sample its value to the bit."""
