@@ -54,6 +54,28 @@ def test_a_damaged_run_file_is_named_redone_and_the_table_rebuilt(tmp_path, tiny
     assert list(df["run_index"]) == [0, 2]  # the damaged run's row waits for its redo
 
 
+def test_a_result_made_by_other_code_is_set_aside_and_named_not_overwritten(tmp_path, tiny):
+    """A run whose process stored a result made by other code than the campaign's (the code edited
+    while the campaign ran: the store takes the campaign's code when it opens) is not done; its
+    result is moved out of the runs, kept whole, and the message names both codes."""
+    from benchmarks.campaign.store import write_json_atomic
+
+    store = CampaignStore(tmp_path / "out", tiny)
+    spec, other = tiny.runs()[0], "0123456789ab"
+    row = summary_row(spec, {"status": "success", "success": True, "R": 0.37})
+    assert row["code_digest"] == store.code != other
+    row["code_digest"] = other  # as a process running edited code stores it
+    write_json_atomic(store.result_path(spec), {"row": row})
+    assert not store.done(spec)
+    message = store.set_aside(spec)
+    kept = store.dir / "set_aside" / f"{spec.run_id}.{other}.json"
+    assert other in message and store.code in message and "set_aside" in message
+    assert json.loads(kept.read_text())["row"]["status"] == "success" and not store.result_path(spec).exists()
+    assert store.set_aside(spec) == ""  # nothing more to set aside; a result of this code stays where it is
+    _fake_results(store, [spec])
+    assert store.done(spec) and store.set_aside(spec) == "" and store.result_path(spec).exists()
+
+
 def test_an_empty_table_or_a_torn_campaign_file_is_a_clear_error(tmp_path, tiny):
     store = CampaignStore(tmp_path / "out", tiny)
     (store.dir / "runs.csv").write_text("\n")

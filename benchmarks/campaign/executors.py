@@ -125,7 +125,9 @@ def run_local(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Ca
                 elif sentinel in ready:
                     proc.join()
                     if not store.done(spec):
-                        store.record(spec, failure_row(spec, "crashed", f"worker process exited with code {proc.exitcode}"))
+                        changed = store.set_aside(spec)
+                        store.record(spec, failure_row(spec, "error", changed) if changed else
+                                     failure_row(spec, "crashed", f"worker process exited with code {proc.exitcode}"))
                 else:
                     continue
                 del running[sentinel]
@@ -164,6 +166,9 @@ def run_ray(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Call
                     try:
                         result = ray.get(ref)
                         store.record(spec, result.pop("row"), result)
+                        changed = store.set_aside(spec)
+                        if changed:  # a worker's code is not this campaign's
+                            store.record(spec, failure_row(spec, "error", changed))
                     except Exception as exc:  # the worker died
                         store.record(spec, failure_row(spec, "crashed", f"Ray task failed: {type(exc).__name__}: {exc}"))
                 elif now - t0 > spec.timeout_s:

@@ -22,6 +22,7 @@ import functools
 import hashlib
 import json
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -84,13 +85,15 @@ def _custom_digest(custom: str) -> str:
     return hashlib.sha256(origin.read_bytes()).hexdigest()[:12] if origin is not None and origin.is_file() else ""
 
 
-def run_digest(spec: RunSpec) -> str:
-    """:func:`code_digest`, extended by the source of the run's own controller (``controller.custom``)
-    when it has one: a change of that module redoes the run like a change of this project's code."""
+def run_digest(spec: RunSpec, code: str | None = None) -> str:
+    """:func:`code_digest` (or ``code``, one taken earlier), extended by the source of the run's own
+    controller (``controller.custom``) when it has one: a change of that module redoes the run like
+    a change of this project's code."""
+    code = code_digest() if code is None else code
     custom = spec.config.get("controller", {}).get("custom", "")
     if not custom:
-        return code_digest()
-    return hashlib.sha256(f"{code_digest()}:{custom}:{_custom_digest(custom)}".encode()).hexdigest()[:12]
+        return code
+    return hashlib.sha256(f"{code}:{custom}:{_custom_digest(custom)}".encode()).hexdigest()[:12]
 
 
 def summary_row(spec: RunSpec, summary: dict) -> dict[str, Any]:
@@ -172,6 +175,9 @@ class CampaignStore:
             if differ:
                 raise StoreError(f"{self.dir} holds campaign {other.get('name')!r} with a different {', '.join(differ)} than this one "
                                  f"({campaign.name!r}): choose another --out, or pass --overwrite to replace its table")
+        self.code = code_digest()
+        """The code this campaign runs, taken when the store opens: every check compares a run with it,
+        so that an edit of the code while the campaign runs is found, not taken as this code's."""
         self.runs_dir = self.dir / "runs"
         self.runs_dir.mkdir(parents=True, exist_ok=True)
         (self.dir / "configs").mkdir(exist_ok=True)
@@ -217,9 +223,24 @@ class CampaignStore:
         """A result of this run made by the current code exists (older code's results are redone, and
         with ``retry_failed`` so are runs that did not finish)."""
         result = self.result(spec)
-        if result is None or result["row"].get("code_digest") != run_digest(spec):
+        if result is None or result["row"].get("code_digest") != run_digest(spec, self.code):
             return False
         return not (retry_failed and result["row"].get("status") in RUN_FAILURES)
+
+    def set_aside(self, spec: RunSpec) -> str:
+        """A run that ended without a result of this campaign's code: if its process stored one made by
+        other code (the code was edited while it ran), move it out of the runs to
+        ``set_aside/<id>.<its digest>.json`` (nothing is lost) and say so; else ''."""
+        found = read_result(self.result_path(spec))
+        theirs = found["row"].get("code_digest") if found is not None else None
+        if found is None or theirs == run_digest(spec, self.code):
+            return ""
+        kept = self.dir / "set_aside" / f"{spec.run_id}.{theirs}.json"
+        kept.parent.mkdir(exist_ok=True)
+        os.replace(self.result_path(spec), kept)
+        return (f"the project's code changed while the run ran (its code digest {theirs}, this campaign's {self.code}): "
+                f"its result is kept as {kept.relative_to(self.dir)}; `--retry-failed` redoes the run (edit a copy of the code, "
+                "not the tree a campaign runs from)")
 
     def save_config(self, spec: RunSpec) -> None:
         """Store the run's config as ``configs/<id>.json`` (lazily, when the run starts); a stored one
@@ -244,7 +265,7 @@ class CampaignStore:
     def record(self, spec: RunSpec, row: dict, extra: dict | None = None) -> None:
         """Store a run's row unless its process already did (first write wins)."""
         mine = read_result(self.result_path(spec))
-        if mine is None or mine["row"].get("code_digest") != run_digest(spec):
+        if mine is None or mine["row"].get("code_digest") != run_digest(spec, self.code):
             write_json_atomic(self.result_path(spec), {"row": row, **(extra or {})})
 
     def adopt(self, other: Path, specs: list[RunSpec]) -> int:
@@ -255,7 +276,7 @@ class CampaignStore:
         n = 0
         for spec in specs:
             src = read_result(other / "runs" / f"{spec.run_id}.json")
-            if self.done(spec) or src is None or src["row"].get("code_digest") != run_digest(spec):
+            if self.done(spec) or src is None or src["row"].get("code_digest") != run_digest(spec, self.code):
                 continue
             src_row = src.pop("row")
             row = summary_row(spec, {})  # this campaign's index, variant and swept columns, in order
