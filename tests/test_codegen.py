@@ -37,6 +37,30 @@ def test_the_qp_function_compiled_equals_the_vm():
         assert np.allclose(a[finite], b[finite], rtol=1e-12, atol=1e-12), name
 
 
+@pytest.mark.parametrize("mode", ["jit", "vm"])
+def test_a_call_that_cannot_fail_skips_the_status_and_one_that_can_reads_it(mode):
+    """An SX function without calls of other functions evaluates on every call and returns 0 without
+    reading CasADi's status; a function with a nested QP solver that fails returns CasADi's nonzero
+    status (the outputs computed before the solver written)."""
+    if mode == "jit" and c_compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    f = BufferedFunction(small_function(), mode)
+    assert f._cannot_fail
+    for x in ([0.1, 0.2, 0.3], [1.0, -2.0, 0.5]):
+        f.inputs[0][:] = x
+        assert f() == 0
+        assert np.allclose(f.outputs[0], 2.0 * np.sin(x) + np.dot(x, x), rtol=1e-14)
+    z, p = ca.SX.sym("z"), ca.SX.sym("p")
+    qp = ca.qpsol("probe_infeasible", "qpoases", {"x": z, "f": z**2, "g": ca.vertcat(z - p, z + p), "p": p},
+                  {"printLevel": "none", "error_on_fail": False})
+    X, P = ca.MX.sym("X"), ca.MX.sym("P")
+    sol = qp(x0=X, p=P, lbg=ca.vertcat(1.0, -ca.inf), ubg=ca.vertcat(ca.inf, -1.0))  # z >= 1 + p and z <= -1 - p
+    g = BufferedFunction(ca.Function("probe_nested", [X, P], [2 * P, sol["x"]]), "vm")
+    assert not g._cannot_fail
+    g.inputs[1][:] = 1.0  # z >= 2 and z <= -2: infeasible
+    assert g() != 0 and g.outputs[0][0] == 2.0
+
+
 def _build(tmp_path, monkeypatch, k=2.0) -> BufferedFunction:
     monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path))
     f = BufferedFunction(small_function(k), "jit")

@@ -233,11 +233,14 @@ class BufferedFunction:
     writes other objects' memory directly. ``link``: extra compiler arguments for the JIT mode.
     Calling returns CasADi's status: 0 on success (a nested solver that fails makes it nonzero; the
     outputs computed before that solver are then written, the later ones keep their old values).
+    A function of SX operations alone (no call of another function in its graph) cannot fail: its
+    call returns 0 without asking CasADi (the status read costs more than the evaluation's trigger).
     """
 
     def __init__(self, f: ca.Function, mode: str = "auto", *, inputs: list | None = None, outputs: list | None = None,
                  link: tuple[str, ...] = (), background: bool = False) -> None:
         self._source, self._link = f, link
+        self._cannot_fail = f.is_a("SXFunction") and not f.get_function()
         self.mode = resolve_mode(mode)
         self.compile_time_s = 0.0
         self.cache_hit = False
@@ -299,7 +302,7 @@ class BufferedFunction:
         if self._compiling is not None:
             self.wait()
         self._trigger()
-        return self._ret()
+        return 0 if self._cannot_fail else self._ret()
 
     def output(self, name: str) -> np.ndarray:
         return self.outputs[self.names_out.index(name)]

@@ -181,6 +181,7 @@ class WholeBodyController:
         if self.observer is not None:
             self.observer.setup(self.params)
         self._per_tick = [t for t in self.tasks if type(t).update is not QPTask.update]
+        self._ctx = TickContext(self.terms, None, None, None)
         self._bind_outputs()
         self.solver = make_solver(cfg.solver, soc=exact, settings=cfg.solver_settings)
         self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact, settings=cfg.solver_settings) for n in cfg.fallbacks]
@@ -258,7 +259,8 @@ class WholeBodyController:
         self._p_refs[:] = refs.vector
         self._p_contact[:] = contact.packed()
         if self._per_tick:
-            ctx = TickContext(estimate.terms, refs, contact, estimate.foot_contact)
+            ctx = self._ctx  # one context, its fields this tick's
+            ctx.terms, ctx.refs, ctx.contact, ctx.foot_contact = estimate.terms, refs, contact, estimate.foot_contact
             for task in self._per_tick:
                 task.update(ctx, self.params)
         out = self.out

@@ -80,10 +80,11 @@ class ContactState:
         self.max_normal_force = self.vector[CONTACTS.slice("f_max")]
         self.force_bounds = self.vector[CONTACTS.span("f_min", "f_max")]
         """Both bounds as one view (minimum then maximum), for a scheduler that writes them at once."""
+        self._stance_packed = self.vector[CONTACTS.slice("stance")]
         self.min_normal_force[:] = DEFAULT_MIN_NORMAL_FORCE if min_normal_force is None else min_normal_force
         self.max_normal_force[:] = np.inf if max_normal_force is None else max_normal_force
 
     def packed(self) -> np.ndarray:
         """:attr:`vector` with the stance flags written in (as 1.0 / 0.0)."""
-        self.vector[CONTACTS.slice("stance")] = self.stance
+        self._stance_packed[:] = self.stance
         return self.vector
