@@ -119,7 +119,7 @@ class RunLog:
             arr[i] = v * 1e6
         self.n = i + 1
 
-    record_times = _record_times
+    record_times = _record_times  # public name; record calls the private one, so a wrapper of one does not see the other's calls
 
     def after_step(self, i: int) -> None:
         """Row ``i`` of :attr:`step_rows` (the step just taken)."""
