@@ -23,24 +23,8 @@ class _SwingTimesArgs(ctypes.Structure):
         + [(name, ctypes.c_double) for name in ("T", "T2", "h2", "h3")]
 
 
-_COMPILED: list = []
-
-
-def _compiled_tables():
-    """swing_table.c compiled (once, cached), or None without a C compiler or a usable cache."""
-    if not _COMPILED:
-        from robots.errors import WaiterError
-        from wbc.codegen import CompileError, load_source
-
-        try:
-            lib = load_source(SOURCE, notice=False)
-            lib.wbc_swing_tables.restype = None
-            lib.wbc_swing_tables.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_double,
-                                             ctypes.c_double, ctypes.c_void_p]
-        except (CompileError, WaiterError, OSError, AttributeError):
-            lib = None
-        _COMPILED.append(lib)
-    return _COMPILED[0]
+_SIGNATURES = {"wbc_swing_tables": (None, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_double,
+                                         ctypes.c_double, ctypes.c_void_p])}
 
 
 class SwingTimes:
@@ -72,7 +56,12 @@ class SwingTimes:
         self.lift = (lift, lift**2, lift**3)
         self.lower = (lower, lower**2, lower**3)
         self.late_s = ts[late] - T
-        self._lib = _compiled_tables() if compiled and ordered else None
+        if compiled and ordered:
+            from wbc.codegen import optional_source
+
+            self._lib = optional_source(SOURCE, _SIGNATURES)
+        else:
+            self._lib = None
         if self._lib is not None:
             arrays = [np.ascontiguousarray(a[:, 0]) for a in self.smooth] + [np.ascontiguousarray(a) for a in (*self.lift, *self.lower)]
             arrays.append(np.ascontiguousarray(self.late_s))

@@ -37,24 +37,7 @@ class _HeightMapArgs(ctypes.Structure):
         + [("nb", ctypes.c_long), ("nd", ctypes.c_long), ("sd", ctypes.c_void_p)]
 
 
-_COMPILED: list = []
-
-
-def _compiled_query():
-    """height_query.c compiled (once, cached), or None without a C compiler or a usable cache (the
-    map then queries in numpy)."""
-    if not _COMPILED:
-        from robots.errors import WaiterError
-        from wbc.codegen import CompileError, load_source
-
-        try:
-            lib = load_source(SOURCE, notice=False)
-            lib.wbc_height_query.restype = None
-            lib.wbc_height_query.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_void_p]
-        except (CompileError, WaiterError, OSError, AttributeError):
-            lib = None
-        _COMPILED.append(lib)
-    return _COMPILED[0]
+_SIGNATURES = {"wbc_height_query": (None, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_void_p])}
 
 
 class HeightMap:
@@ -70,7 +53,9 @@ class HeightMap:
         self._disc_c = np.array([b.center for b in discs], float).reshape(-1, 2)
         self._disc_r = np.array([b.size[0] for b in discs], float)
         self._tops = np.array([b.height for b in boxes] + [b.height for b in discs], float)
-        self._lib = _compiled_query() if compiled else None
+        from wbc.codegen import optional_source
+
+        self._lib = optional_source(SOURCE, _SIGNATURES) if compiled else None
         if self._lib is not None:
             self._scratch = np.zeros(max(1, self._tops.size))
             self._args = _HeightMapArgs(*(a.ctypes.data for a in (self._box_c, self._box_h, self._disc_c, self._disc_r, self._tops)),

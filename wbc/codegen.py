@@ -225,6 +225,28 @@ def load_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -> c
     return _LOADED[key]
 
 
+_OPTIONAL: dict[Path, ctypes.CDLL | None] = {}
+
+
+def optional_source(src: Path, signatures: dict[str, tuple], link: tuple[str, ...] = ()) -> ctypes.CDLL | None:
+    """:func:`load_source` of ``src`` with its functions' ``(restype, argtypes)`` set, or None (once
+    per process) when there is no C compiler, no usable cache or the library does not load: the
+    caller then takes its numpy path."""
+    from robots.errors import WaiterError
+
+    src = Path(src)
+    if src not in _OPTIONAL:
+        try:
+            lib = load_source(src, link, notice=False)
+            for name, (restype, argtypes) in signatures.items():
+                fn = getattr(lib, name)
+                fn.restype, fn.argtypes = restype, argtypes
+        except (CompileError, WaiterError, OSError, AttributeError):
+            lib = None
+        _OPTIONAL[src] = lib
+    return _OPTIONAL[src]
+
+
 class BufferedFunction:
     """A CasADi function evaluated in place: write ``inputs[i]``, call, read ``outputs[i]``.
 

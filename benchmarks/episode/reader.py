@@ -9,7 +9,6 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from robots.errors import WaiterError
 from robots.scenes import Scene
 from wbc.estimate import StateEstimate
 
@@ -41,20 +40,19 @@ def compiled_sim_io() -> tuple[ctypes.CDLL, dict[str, int]] | None:
     numpy and the bindings)."""
     global _COMPILED
     if _COMPILED is None:
-        from wbc.codegen import CompileError, load_source
+        from wbc.codegen import optional_source
 
+        step = (ctypes.c_int, [ctypes.c_void_p, ctypes.c_long])
+        lib = optional_source(SOURCE, {"wbc_read_state": (ctypes.c_int, [ctypes.c_void_p]), "wbc_prepare": step, "wbc_advance": step})
+        if lib is None:
+            return None
         try:
-            lib = load_source(SOURCE, notice=False)
             found = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*")) + sorted(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))
             mj = ctypes.CDLL(str(found[0]))
             functions = {name: ctypes.cast(getattr(mj, name), ctypes.c_void_p).value for name in MUJOCO_FUNCTIONS}
             functions[MUJOCO_ERROR_HOOK] = ctypes.addressof(ctypes.c_void_p.in_dll(mj, MUJOCO_ERROR_HOOK))
-        except (CompileError, WaiterError, OSError, IndexError, AttributeError):
+        except (OSError, IndexError, AttributeError):
             return None
-        for name in ("wbc_read_state", "wbc_prepare", "wbc_advance"):
-            getattr(lib, name).restype = ctypes.c_int
-        lib.wbc_read_state.argtypes = [ctypes.c_void_p]
-        lib.wbc_prepare.argtypes = lib.wbc_advance.argtypes = [ctypes.c_void_p, ctypes.c_long]
         _COMPILED = (lib, functions)
     return _COMPILED
 
