@@ -100,6 +100,13 @@ def _descendants(pid: int) -> set[int]:
     return children.union(*(_descendants(c) for c in children))
 
 
+def _cmdline(pid: int) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return b""
+
+
 def _alive(pid: int) -> bool:
     try:
         with open(f"/proc/{pid}/stat") as fh:
@@ -110,25 +117,36 @@ def _alive(pid: int) -> bool:
 
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc")
-def test_campaign_workers_end_with_their_parent(tmp_path):
+@pytest.mark.parametrize("when", ["warming", "running"])
+def test_campaign_workers_end_with_their_parent(tmp_path, when):
     """The run processes (forked from the campaign's worker server) and the server itself end when
-    the campaign's process is killed without a chance to clean up."""
+    the campaign's process is killed without a chance to clean up: with its runs going, and while
+    the server is still warming up (the runs it was asked for are then never started: a run forked
+    after its campaign died would run to its end and write its result into the directory)."""
     proc = subprocess.Popen([sys.executable, "-m", "benchmarks", "campaign", "quick", "--jobs", "2", "--quiet", "--out", str(tmp_path)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
     workers: set[int] = set()
     while time.monotonic() < deadline:
         workers = _descendants(proc.pid)
-        if len(workers) >= 3:  # the server and two runs (or, without fork, two spawned runs)
-            break
-        time.sleep(0.2)
-    assert len(workers) >= 2, "no worker started"
+        servers = [w for w in workers if b"forkserver" in _cmdline(w)]
+        if (servers if when == "warming" else len(workers) >= 3):  # the server (and the resource tracker);
+            break                                                  # or the server and two runs (without fork: two spawned runs)
+        time.sleep(0.05)
+    if when == "warming":
+        assert servers, "no worker server started"
+        assert not _descendants(servers[0]) and not list(tmp_path.glob("runs/*.json")), "the runs started before the kill"
+    else:
+        assert len(workers) >= 2, "no worker started"
     proc.kill()  # the parent only, not its process group
     proc.wait()
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline and any(_alive(w) for w in workers):
         time.sleep(0.2)
     assert not any(_alive(w) for w in workers)
+    if when == "warming":  # nothing was left to fork a run and write its result
+        time.sleep(5.0)
+        assert not list(tmp_path.glob("runs/*.json"))
 
 
 @pytest.mark.parametrize("override, words", [

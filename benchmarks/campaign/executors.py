@@ -58,17 +58,26 @@ def execute_run(spec: RunSpec) -> dict:
         return {"row": row, "traceback": traceback.format_exc()}
 
 
-def _end_with_parent() -> None:
-    """Make this worker process end when its parent does."""
+CAMPAIGN_PID_ENV = "LEGGED_WAITER_CAMPAIGN_PID"
+"""The campaign's process id, for its worker server (:mod:`.warm`) to end with it."""
+
+
+def end_with_parent(parent: int | None = None) -> None:
+    """Make this process end when its parent does. ``parent``: the process id its parent must have
+    (default: the one it has now); a process whose parent is already gone ends at once."""
     import signal
 
-    parent = os.getppid()
+    parent = os.getppid() if parent is None else parent
+    if os.getppid() != parent:
+        os._exit(1)
     try:
         import ctypes
 
         libc = ctypes.CDLL(None, use_errno=True)
         PR_SET_PDEATHSIG = 1
-        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0 and os.getppid() == parent:
+        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0:
+            if os.getppid() != parent:  # it ended before the signal was armed
+                os._exit(1)
             return
     except (OSError, AttributeError):
         pass
@@ -83,19 +92,22 @@ def _end_with_parent() -> None:
 
 
 def _child(spec: RunSpec, path: str) -> None:
-    _end_with_parent()
+    end_with_parent()
     write_json_atomic(Path(path), execute_run(spec))
 
 
 def worker_context(specs: list[RunSpec]):
     """Where the local executor's run processes come from: a fork server that has imported the
     packages and built the robot terms of these runs once (:mod:`.warm`; POSIX), else ``spawn``.
-    The server starts with the first run, so it sees this process's environment at that moment."""
+    The server starts with the first run, so it sees this process's environment at that moment; it
+    ends with this process (as the runs end with it), also while it is still warming: a run it
+    forks for a campaign already killed would run to its end and write its result."""
     if "forkserver" not in mp.get_all_start_methods():
         return mp.get_context("spawn")
     from .warm import WARM_ENV, warm_configs
 
     os.environ[WARM_ENV] = json.dumps(warm_configs([s.config for s in specs]))
+    os.environ[CAMPAIGN_PID_ENV] = str(os.getpid())
     ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload([f"{__package__}.warm"])
     return ctx

@@ -14,8 +14,13 @@ from __future__ import annotations
 import json
 import os
 
-from ..config import config_from_dict
-from ..episode import QPExporter, run_episode  # noqa: F401  (imported here, once, for every run)
+from .executors import CAMPAIGN_PID_ENV, end_with_parent
+
+if CAMPAIGN_PID_ENV in os.environ:  # the server ends with the campaign, before its warm-up too
+    end_with_parent(int(os.environ[CAMPAIGN_PID_ENV]))
+
+from ..config import config_from_dict  # noqa: E402
+from ..episode import QPExporter, run_episode  # noqa: E402,F401  (imported here, once, for every run)
 
 WARM_ENV = "LEGGED_WAITER_WARM"
 
