@@ -61,6 +61,32 @@ def test_a_call_that_cannot_fail_skips_the_status_and_one_that_can_reads_it(mode
     assert g() != 0 and g.outputs[0][0] == 2.0
 
 
+@needs_cc
+def test_the_native_entry_point_evaluates_what_the_buffered_call_does():
+    """A compiled function called at its C entry point (CasADi's calling convention, the pointers
+    NativeCall binds) writes the buffers the buffered call writes, the same values to the bit; an
+    empty output is a null pointer it skips; a function that can fail has no native call."""
+    import ctypes
+
+    x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
+    f = ca.Function("waiter_native_probe", [x, y], [ca.sin(x) * y[0] + ca.dot(x, x), ca.DM.zeros(0, 1), ca.cos(y) / (1 + x[:2])],
+                    ["x", "y"], ["a", "none", "b"])
+    buffered = BufferedFunction(f, "jit")
+    native = buffered.native()
+    assert native is not None and native.res[1] is None
+    call = ctypes.CFUNCTYPE(ctypes.c_int, *([ctypes.c_void_p] * 4), ctypes.c_int)(native.address)
+    for values in ([0.1, 0.2, 0.3, 0.5, -1.0], [1.0, -2.0, 0.5, 3.0, 0.25]):
+        buffered.inputs[0][:], buffered.inputs[1][:] = values[:3], values[3:]
+        buffered()
+        expected = [o.copy() for o in buffered.outputs]
+        for o in buffered.outputs:
+            o[:] = np.nan
+        assert call(*native.pointers, 0) == 0
+        for a, b in zip(buffered.outputs, expected):
+            assert np.array_equal(a, b)
+    assert BufferedFunction(f, "vm").native() is None
+
+
 def _build(tmp_path, monkeypatch, k=2.0) -> BufferedFunction:
     monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path))
     f = BufferedFunction(small_function(k), "jit")

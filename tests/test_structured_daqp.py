@@ -90,6 +90,27 @@ def test_the_structured_tick_applies_what_the_fused_tick_applies():
         assert np.allclose(a, b, rtol=1e-6, atol=1e-6 * (1 + np.abs(a).max()))
 
 
+@pytest.mark.slow
+def test_the_one_call_structured_tick_runs_the_loop_its_two_calls_run_to_the_bit():
+    """The structured tick in one C call (the QP function, the solve and the post function at their
+    entry points) against the same tick by separate calls from Python: 1.5 s of the course (stance,
+    the first swings) gives the same run log, every array but the timings identical."""
+    from benchmarks.config import load_config
+    from benchmarks.episode import Episode
+
+    logs = []
+    for one_call in (True, False):
+        ep = Episode(load_config(None, ["scenario.duration=1.5", "controller.codegen=jit"]))
+        if not one_call:
+            ep.controller._tick_pending = False  # no one-call tick: the separate calls
+        ep.run(keep_log=True)
+        assert (ep.controller._tick is not None) is one_call and ep.controller.describe()["tick"] == "structured"
+        logs.append({k: v[: ep.log.n].copy() for k, v in ep.log.data.items() if not k.endswith("_us")})
+    assert logs[0].keys() == logs[1].keys()
+    for k in logs[0]:
+        assert np.array_equal(logs[0][k], logs[1][k]), k
+
+
 def test_the_structured_tick_needs_daqp():
     from benchmarks.config import load_config
 

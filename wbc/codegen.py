@@ -180,8 +180,9 @@ def _compiler(what: str) -> str:
     return cc
 
 
-def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True) -> tuple[ca.Function, float, bool]:
-    """Compile ``f`` to a shared library (cached, verified); return (external function, seconds, was_cached).
+def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True) -> tuple[ca.Function, float, bool, Path]:
+    """Compile ``f`` to a shared library (cached, verified); return (external function, seconds,
+    was_cached, the library's path).
 
     ``link``: extra compiler arguments (include directories, static libraries). Raises
     :class:`CompileError` when there is no compiler or the compiler fails.
@@ -199,7 +200,7 @@ def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = Tr
             raise
         lib.unlink(missing_ok=True)  # verified but unloadable (e.g. another machine's build): rebuild once
         return compile_cached(f, link, notice)
-    return ext, time.perf_counter() - t0, cached
+    return ext, time.perf_counter() - t0, cached, lib
 
 
 def compile_source(src: Path, link: tuple[str, ...] = (), notice: bool = True) -> tuple[Path, float, bool]:
@@ -266,6 +267,8 @@ class BufferedFunction:
         self.mode = resolve_mode(mode)
         self.compile_time_s = 0.0
         self.cache_hit = False
+        self.library: Path | None = None
+        """The compiled library (JIT mode), for :meth:`native`."""
         self.fallback_reason = ""
         self._compiling: threading.Thread | None = None
         if self.mode == "jit" and background:  # compile beside the caller's other set-up; bound at the first use
@@ -297,7 +300,7 @@ class BufferedFunction:
             self.f = f
             return
         try:
-            self.f, self.compile_time_s, self.cache_hit = compile_cached(f, self._link)
+            self.f, self.compile_time_s, self.cache_hit, self.library = compile_cached(f, self._link)
         except CompileError as exc:
             warnings.warn(f"{exc}; evaluating {f.name()} in CasADi's VM instead (slower)", RuntimeWarning, stacklevel=3)
             self.fallback_reason = str(exc)
@@ -329,6 +332,47 @@ class BufferedFunction:
     def output(self, name: str) -> np.ndarray:
         return self.outputs[self.names_out.index(name)]
 
+    def native(self) -> "NativeCall | None":
+        """The compiled function's own C entry point with this object's buffers bound, for C code
+        that evaluates it in place (several functions in one call from Python); None outside the
+        JIT mode, for a function that can fail (its status is CasADi's to report), or for a library
+        whose entry point is not CasADi's calling convention with 8-byte integers and reals."""
+        self.wait()
+        if self.mode != "jit" or self.library is None or not self._cannot_fail:
+            return None
+        try:
+            return NativeCall(self.library, self._source.name(), self.inputs, self._out_buffers)
+        except (CompileError, OSError, AttributeError):
+            return None
+
     def output_buffer(self, name: str) -> np.ndarray:
         """The flat (column-major) buffer of output ``name``, for C code that reads it in place."""
         return self._out_buffers[self.names_out.index(name)]
+
+
+class NativeCall:
+    """A generated function's C entry point (``int f(const double **arg, double **res, casadi_int
+    *iw, double *w, int mem)``, CasADi's calling convention) with its argument and result pointer
+    arrays bound to given buffers and its work arrays allocated: :attr:`address` and
+    :attr:`pointers` (a C array: arg, res, iw, w) are what C code calls it with. The same library the
+    external function loaded, so the same code evaluates."""
+
+    def __init__(self, library: Path, name: str, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> None:
+        self._lib = lib = ctypes.CDLL(str(library))
+        if lib[f"{name}_casadi_int_size"]() != 8 or lib[f"{name}_casadi_real_size"]() != 8:
+            raise CompileError(f"{name}: the generated code's integer or real is not 8 bytes")
+        sizes = [ctypes.c_longlong() for _ in range(4)]
+        work = lib[f"{name}_work"]
+        work.argtypes = [ctypes.POINTER(ctypes.c_longlong)] * 4
+        if work(*sizes) != 0:
+            raise CompileError(f"{name}: its work sizes are not available")
+        sz_arg, sz_res, sz_iw, sz_w = (int(v.value) for v in sizes)
+        address = lambda a: a.ctypes.data if a.size else None  # noqa: E731 - an empty buffer: NULL
+        self.arg = (ctypes.c_void_p * max(1, sz_arg))(*[address(a) for a in inputs])
+        self.res = (ctypes.c_void_p * max(1, sz_res))(*[address(b) for b in outputs])
+        self.iw = np.zeros(max(1, sz_iw), dtype=np.int64)
+        self.w = np.zeros(max(1, sz_w))
+        self._keep = (inputs, outputs)
+        self.address = ctypes.cast(lib[name], ctypes.c_void_p).value
+        self.pointers = (ctypes.c_void_p * 4)(ctypes.addressof(self.arg), ctypes.addressof(self.res), self.iw.ctypes.data,
+                                              self.w.ctypes.data)

@@ -42,7 +42,7 @@ from .robot_terms import TermVector, make_robot_terms
 from .solvers import QPData, Solution, SolverAdapter, make_solver
 from .solvers.casadi_conic import conic_options
 from .solvers.settings import backend_options, profile
-from .solvers.structured_daqp import StructuredDaqp
+from .solvers.structured_daqp import StructuredDaqp, StructuredTick
 from .tasks import (
     CentroidalWrench,
     FloatingBaseDynamics,
@@ -183,6 +183,8 @@ class WholeBodyController:
         self._per_tick = [t for t in self.tasks if type(t).update is not QPTask.update]
         self._ctx = TickContext(self.terms, None, None, None)
         self._bind_outputs()
+        self._tick: StructuredTick | None = None
+        self._tick_pending = self.structured is not None  # made at the first step (the post function compiles meanwhile)
         self.solver = make_solver(cfg.solver, soc=exact, settings=cfg.solver_settings)
         self.fallback: list[SolverAdapter] = [make_solver(n, soc=exact, settings=cfg.solver_settings) for n in cfg.fallbacks]
         self._have_x = False
@@ -230,7 +232,7 @@ class WholeBodyController:
             applied = {k: o[k] for k in self._post_out}
             self._copies = [(applied[k], v) for k, v in self._post_out.items()]
         else:  # laid out as the post function's outputs: applying a solution is one copy
-            flat = np.zeros_like(self._post_flat)
+            flat = self._applied_flat = np.zeros_like(self._post_flat)
             applied = dict(zip(self.post.names_out, _split(flat, self.post_function)))
             self._copies = [(flat, self._post_flat)]
         self._applied = applied
@@ -276,12 +278,16 @@ class WholeBodyController:
             else:
                 ok, status = self._fallback(Solution(None, "daqp failed in the fused tick", False, 0.0, solver="daqp"))
         elif self.structured is not None:
-            self.compiled()
-            ok = self.structured() == 0 and self._within_tolerance(self.structured.violation)
-            if ok:
+            if self._tick_pending:
+                self._tick, self._tick_pending = self._structured_tick(), False
+            code = self._tick(self.config.residual_tol) if self._tick is not None else self._solve_structured()
+            ok = code == 0
+            if code == 1 and self._within_tolerance(self.structured.violation):
                 self._x[:] = self._x_new
-                self._have_x = True
                 self._apply_solution()
+                ok = True
+            if ok:
+                self._have_x = True
                 status = "optimal"
             else:
                 ok, status = self._fallback(Solution(None, f"daqp failed in the structured tick (exit {self.structured.exitflag})",
@@ -311,6 +317,19 @@ class WholeBodyController:
         out.success, out.status = ok, status
         out.solve_time_s = time.perf_counter() - t0
         return out
+
+    def _structured_tick(self) -> StructuredTick | None:
+        """The QP function, the structured solve and the post function as one C call (JIT mode)."""
+        qp, post = self.compiled.native(), self.post.native()
+        if qp is None or post is None:
+            return None
+        return StructuredTick(self.structured, qp, post, self._x, self._applied_flat, self._post_flat, self._obs_int,
+                              self._post_out.get("obs_int_next"))
+
+    def _solve_structured(self) -> int:
+        """The structured tick's QP data and solve by two calls: 1 solved (not applied), 2 not solved."""
+        self.compiled()
+        return 2 if self.structured() != 0 else 1
 
     def _fallback(self, failed: Solution) -> tuple[bool, str]:
         """Re-solve the same QP data with each fallback solver; on success apply that solution."""

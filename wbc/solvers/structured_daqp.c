@@ -226,3 +226,72 @@ int wbc_ldp_solve(wbc_ldp *p) {
     info[3] = seconds() - t0;
     return 0;
 }
+
+/* The controller's tick in one call: the QP's data (the generated QP function), the structured
+ * solve, and, when DAQP reports an optimum within `tol` of the rows and bounds, the solution
+ * applied: x = the solution, the generated post function (torques, forces, the observer's next
+ * integral; paper IV-C.4) evaluated at it, its outputs copied to the applied arrays and the
+ * observer's integral to its parameter. The generated functions are called by their C entry points
+ * (CasADi's calling convention) over the buffers the Python side bound. Returns 0 applied,
+ * 1 solved but the violation is above `tol` (the caller judges it against the QP's scale and
+ * applies it), 2 not solved. */
+typedef int (*wbc_generated)(const double **arg, double **res, long long *iw, double *w, int mem);
+
+typedef struct {
+    wbc_generated f;
+    const double **arg;
+    double **res;
+    long long *iw;
+    double *w;
+} wbc_function;
+
+typedef struct {
+    wbc_ldp *ldp;
+    wbc_function qp, post;
+    double *x;              /* the post function's solution input */
+    const double *x_new;    /* the solve's output */
+    double *applied;        /* the applied outputs, laid out as the post function's */
+    const double *computed; /* the post function's outputs */
+    int n_applied;
+    double *obs_int;        /* the observer's integral (parameter), or NULL */
+    const double *obs_next; /* its next value among the post function's outputs */
+    int n_obs;
+} wbc_tick;
+
+static wbc_function function_of(void *f, void **pointers) {
+    wbc_function out = {(wbc_generated)f, (const double **)pointers[0], (double **)pointers[1],
+                        (long long *)pointers[2], (double *)pointers[3]};
+    return out;
+}
+
+wbc_tick *wbc_tick_new(wbc_ldp *ldp, void *qp, void **qp_pointers, void *post, void **post_pointers, double *x,
+                       int n_applied, double *applied, const double *computed, int n_obs, double *obs_int,
+                       const double *obs_next) {
+    wbc_tick *t = calloc(1, sizeof(wbc_tick));
+    if (!t) return NULL;
+    t->ldp = ldp;
+    t->qp = function_of(qp, qp_pointers);
+    t->post = function_of(post, post_pointers);
+    t->x = x;
+    t->x_new = ldp->x;
+    t->n_applied = n_applied;
+    t->applied = applied;
+    t->computed = computed;
+    t->n_obs = n_obs;
+    t->obs_int = obs_int;
+    t->obs_next = obs_next;
+    return t;
+}
+
+void wbc_tick_free(wbc_tick *t) { free(t); }
+
+int wbc_tick_step(wbc_tick *t, double tol) {
+    t->qp.f(t->qp.arg, t->qp.res, t->qp.iw, t->qp.w, 0);
+    if (wbc_ldp_solve(t->ldp) != 0) return 2;
+    if (!(t->ldp->info[0] <= tol)) return 1;
+    memcpy(t->x, t->x_new, sizeof(double) * t->ldp->n);
+    t->post.f(t->post.arg, t->post.res, t->post.iw, t->post.w, 0);
+    memcpy(t->applied, t->computed, sizeof(double) * t->n_applied);
+    if (t->n_obs) memcpy(t->obs_int, t->obs_next, sizeof(double) * t->n_obs);
+    return 0;
+}

@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ..codegen import daqp_link, load_source
+from ..codegen import NativeCall, daqp_link, load_source
 
 SOURCE = Path(__file__).with_name("structured_daqp.c")
 _LIBRARY: ctypes.CDLL | None = None
@@ -52,6 +52,11 @@ def _library() -> ctypes.CDLL:
         lib.wbc_ldp_solve.restype = ctypes.c_int
         lib.wbc_ldp_solve.argtypes = [ptr]
         lib.wbc_ldp_free.argtypes = [ptr]
+        lib.wbc_tick_new.restype = ptr
+        lib.wbc_tick_new.argtypes = [ptr, ptr, ptr, ptr, ptr, ptr, ctypes.c_int, ptr, ptr, ctypes.c_int, ptr, ptr]
+        lib.wbc_tick_step.restype = ctypes.c_int
+        lib.wbc_tick_step.argtypes = [ptr, ctypes.c_double]
+        lib.wbc_tick_free.argtypes = [ptr]
         _LIBRARY = lib
     return _LIBRARY
 
@@ -64,7 +69,7 @@ class StructuredDaqp:
 
     def __init__(self, sparsity_h: ca.Sparsity, m: int, buffers: dict[str, np.ndarray], x: np.ndarray,
                  primal_tol: float | None, iter_limit: int) -> None:
-        n = sparsity_h.size1()
+        self.n = n = sparsity_h.size1()
         self.block_end = hessian_blocks(sparsity_h)
         sizes = {"H": n * n, "g": n, "A": m * n, "lba": m, "uba": m, "lbz": n, "ubz": n}
         for key, size in sizes.items():
@@ -95,3 +100,42 @@ class StructuredDaqp:
         handle, self._handle = getattr(self, "_handle", None), None
         if handle:
             self._lib.wbc_ldp_free(handle)
+
+
+class StructuredTick:
+    """The QP function, this solve and the post function in one call from Python (``wbc_tick_step``):
+    the QP's data evaluated into the solver's buffers, solved, and on an optimum within ``tol`` the
+    solution copied to ``x`` (the post function's input), the post function evaluated and its flat
+    outputs ``computed`` copied to ``applied``, the observer's next integral ``obs_next`` to
+    ``obs_int``. Calling returns 0 (applied), 1 (solved, violation above ``tol``: the caller
+    judges and applies) or 2 (not solved); the solver's :attr:`~StructuredDaqp.violation` and
+    exit flag describe the solve as they do when it is called alone."""
+
+    def __init__(self, solver: StructuredDaqp, qp: NativeCall, post: NativeCall, x: np.ndarray, applied: np.ndarray,
+                 computed: np.ndarray, obs_int: np.ndarray | None, obs_next: np.ndarray | None) -> None:
+        for a in (x, applied, computed, *((obs_int, obs_next) if obs_int is not None else ())):
+            if a.dtype != np.float64 or not a.flags.c_contiguous:
+                raise ValueError("structured tick: every array must be contiguous floats")
+        if applied.size != computed.size or x.size != solver.n:
+            raise ValueError("structured tick: the applied and computed outputs, x and the solution must match in size")
+        n_obs = 0 if obs_int is None else obs_int.size
+        if obs_int is not None and obs_next.size != n_obs:
+            raise ValueError("structured tick: the observer's integral and its next value must match in size")
+        self._keep = (solver, qp, post, x, applied, computed, obs_int, obs_next)
+        lib = solver._lib
+        observer = (obs_int.ctypes.data, obs_next.ctypes.data) if n_obs else (None, None)
+        self._handle = lib.wbc_tick_new(solver._handle, qp.address, ctypes.addressof(qp.pointers), post.address,
+                                        ctypes.addressof(post.pointers), x.ctypes.data, applied.size, applied.ctypes.data,
+                                        computed.ctypes.data, n_obs, *observer)
+        if not self._handle:
+            raise MemoryError("structured tick: out of memory")
+        self._lib = lib
+        self._step = lib.wbc_tick_step
+
+    def __call__(self, tol: float) -> int:
+        return self._step(self._handle, tol)
+
+    def __del__(self) -> None:
+        handle, self._handle = getattr(self, "_handle", None), None
+        if handle:
+            self._lib.wbc_tick_free(handle)
