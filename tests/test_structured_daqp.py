@@ -90,6 +90,20 @@ def test_the_structured_tick_applies_what_the_fused_tick_applies():
         assert np.allclose(a, b, rtol=1e-6, atol=1e-6 * (1 + np.abs(a).max()))
 
 
+def test_the_structured_tick_without_a_c_entry_point_applies_what_the_one_call_applies():
+    """In CasADi's VM the generated functions have no C entry point: the structured tick then
+    evaluates, solves and applies by separate calls, with the same torques and forces."""
+    outs = {}
+    for codegen in ("jit", "vm"):
+        ctrl, est, refs = controller_at_start(ControllerConfig(codegen=codegen, tick="structured"))
+        out = ctrl.step(est, swing_refs(refs, STANCES[1]), ctrl.contact_state(STANCES[1]))
+        assert out.success and ctrl.describe()["tick"] == "structured"
+        assert (ctrl._tick is not None) is (codegen == "jit")
+        outs[codegen] = (out.tau.copy(), out.ground_forces.copy(), out.tray_forces.copy(), ctrl.params["obs_int"].copy())
+    for a, b in zip(outs["jit"], outs["vm"]):
+        assert np.allclose(a, b, rtol=1e-6, atol=1e-6 * (1 + np.abs(a).max()))  # the two evaluations round differently
+
+
 @pytest.mark.slow
 def test_the_one_call_structured_tick_runs_the_loop_its_two_calls_run_to_the_bit():
     """The structured tick in one C call (the QP function, the solve and the post function at their
