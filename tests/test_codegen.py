@@ -65,7 +65,7 @@ def test_a_call_that_cannot_fail_skips_the_status_and_one_that_can_reads_it(mode
 def test_the_native_entry_point_evaluates_what_the_buffered_call_does():
     """A compiled function called at its C entry point (CasADi's calling convention, the pointers
     NativeCall binds) writes the buffers the buffered call writes, the same values to the bit; an
-    empty output is a null pointer it skips; a function that can fail has no native call."""
+    empty output is a null pointer it skips; in CasADi's VM there is no native call."""
     import ctypes
 
     x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
