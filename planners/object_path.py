@@ -15,7 +15,9 @@ and the robot 2 cm clear of it. The time law along the path is a smooth ramp to 
 from __future__ import annotations
 
 import bisect
+import ctypes
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -59,6 +61,10 @@ def allowed_height(course: Course, y: np.ndarray, side: float, clearance: float,
     return zmax
 
 
+BAND_SOURCE = Path(__file__).with_name("relax_band.c")
+_BAND_SIGNATURES = {"wbc_relax_band": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_long, ctypes.c_double, ctypes.c_long, ctypes.c_double,
+                                                      ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_void_p])}
+
 _BANDS: dict[bytes, np.ndarray] = {}
 """Relaxed bands computed in this process, by their inputs (a campaign's warmed worker server
 computes each of its courses' bands once; the runs forked from it find them here)."""
@@ -67,11 +73,29 @@ computes each of its courses' bands once; the runs forked from it find them here
 def relax_band(y: np.ndarray, z_nom: float, zmax: np.ndarray, iters: int = 20000, rho0: float = 0.08,
                eta: float = 1e-5, k_att: float = 4.0, k_smooth: float = 300.0) -> np.ndarray:
     """Gradient descent of the elastic band in the potential; endpoints fixed at z_nom (the same
-    inputs give the same band: computed once per process)."""
+    inputs give the same band: computed once per process, by ``relax_band.c`` when a C compiler is
+    there, the same bits as numpy's :func:`_relax_band`)."""
     key = np.asarray(zmax, float).tobytes() + np.array([z_nom, iters, rho0, eta, k_att, k_smooth], float).tobytes()
     if key not in _BANDS:
-        _BANDS[key] = _relax_band(np.asarray(zmax, float), z_nom, iters, rho0, eta, k_att, k_smooth)
+        zmax = np.ascontiguousarray(zmax, dtype=float)
+        _BANDS[key] = _relax_band_compiled(zmax, z_nom, iters, rho0, eta, k_att, k_smooth)
+        if _BANDS[key] is None:
+            _BANDS[key] = _relax_band(zmax, z_nom, iters, rho0, eta, k_att, k_smooth)
     return _BANDS[key].copy()
+
+
+def _relax_band_compiled(zmax: np.ndarray, z_nom: float, iters: int, rho0: float, eta: float, k_att: float,
+                         k_smooth: float) -> np.ndarray | None:
+    """:func:`_relax_band` by ``relax_band.c``, or None without a C compiler (or a usable cache)."""
+    from wbc.codegen import optional_source
+
+    lib = optional_source(BAND_SOURCE, _BAND_SIGNATURES)
+    if lib is None:
+        return None
+    z = np.empty_like(zmax)
+    if lib.wbc_relax_band(zmax.ctypes.data, zmax.size, z_nom, int(iters), rho0, eta, k_att, k_smooth, z.ctypes.data) != 0:
+        return None
+    return z
 
 
 def _relax_band(zmax: np.ndarray, z_nom: float, iters: int, rho0: float, eta: float, k_att: float, k_smooth: float) -> np.ndarray:

@@ -171,6 +171,33 @@ def test_one_time_sample_of_an_optimised_trajectory_is_its_own_sample():
         assert all(np.array_equal(a, b) for a, b in zip(traj.sample_at([t]), traj.sample_one(t)))
 
 
+def test_the_compiled_band_is_numpys_to_the_bit():
+    """relax_band.c against numpy's descent: the course's bands of the paper's three object sides
+    (20,000 iterations, as planned), and random walls, start heights and gains (3,000); every point
+    the same to the bit."""
+    from planners.object_path import _relax_band, _relax_band_compiled
+
+    cases = []
+    course = paper_course()
+    for side in (0.06, 0.08, 0.1):
+        s = np.linspace(0.0, abs(course.object_goal[1] - course.object_start[1]), 81)
+        y = course.object_start[1] - s
+        cases.append((allowed_height(course, y, side, 0.02, y_pad=float(s[1] - s[0])), float(course.object_start[2]),
+                      20000, 0.08, 1e-5, 4.0, 300.0))
+    rng = np.random.default_rng(3)
+    for _ in range(6):
+        zmax = np.full(int(rng.integers(5, 120)), np.inf)
+        first = int(rng.integers(1, zmax.size - 2))
+        zmax[first:first + int(rng.integers(1, 30))] = rng.uniform(0.5, 0.95)
+        cases.append((zmax, rng.uniform(0.7, 1.0), 3000, rng.uniform(0.03, 0.1), rng.uniform(1e-6, 1e-4), rng.uniform(1, 8),
+                      rng.uniform(50, 500)))
+    for zmax, z_nom, iters, rho0, eta, k_att, k_smooth in cases:
+        fast = _relax_band_compiled(zmax, z_nom, iters, rho0, eta, k_att, k_smooth)
+        slow = _relax_band(zmax, z_nom, iters, rho0, eta, k_att, k_smooth)
+        assert fast is not None and np.array_equal(fast, slow)
+    assert np.ptp(fast) > 0.01  # the wall moved the band
+
+
 @pytest.mark.parametrize("planner", ["paper", "quintic"])
 @pytest.mark.parametrize("side", [0.06, 0.1])
 def test_object_reference_clears_the_wall_and_stays_under_g(planner, side):
