@@ -150,6 +150,10 @@ DRY_RUN_SAMPLE = 5
 
 
 def cmd_campaign(args) -> int:
+    if args.executor == "local" and not args.dry_run:  # its imports beside this process's (.campaign.server)
+        from .campaign.server import start_worker_server
+
+        start_worker_server()
     from .campaign import load_campaign, run_campaign
     from .campaign.executors import default_jobs
     from .campaign.grid import estimate_wall_s, select_runs

@@ -14,8 +14,6 @@ same campaign gives the same physics columns under either.
 
 from __future__ import annotations
 
-import json
-import multiprocessing as mp
 import os
 import time
 import traceback
@@ -25,10 +23,10 @@ from multiprocessing.connection import wait
 from typing import Callable
 
 from .grid import RunSpec, select_runs
+from .server import THREAD_ENV, end_with_parent, send_warm_configs, start_worker_server
 from .store import CampaignStore, directory_lock, failure_row, summary_row, write_json_atomic
 
 EXECUTORS = ("local", "ray")
-THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
 def peak_rss_mb() -> float:
@@ -58,63 +56,24 @@ def execute_run(spec: RunSpec) -> dict:
         return {"row": row, "traceback": traceback.format_exc()}
 
 
-CAMPAIGN_PID_ENV = "LEGGED_WAITER_CAMPAIGN_PID"
-"""The campaign's process id, for its worker server (:mod:`.warm`) to end with it."""
-
-
-def end_with_parent(parent: int | None = None) -> None:
-    """Make this process end when its parent does. ``parent``: the process id its parent must have
-    (default: the one it has now); a process whose parent is already gone ends at once."""
-    import signal
-
-    parent = os.getppid() if parent is None else parent
-    if os.getppid() != parent:
-        os._exit(1)
-    try:
-        import ctypes
-
-        libc = ctypes.CDLL(None, use_errno=True)
-        PR_SET_PDEATHSIG = 1
-        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0:
-            if os.getppid() != parent:  # it ended before the signal was armed
-                os._exit(1)
-            return
-    except (OSError, AttributeError):
-        pass
-    import threading
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(1.0)
-        os._exit(1)
-
-    threading.Thread(target=watch, daemon=True).start()
-
-
 def _child(spec: RunSpec, path: str) -> None:
     end_with_parent()
     write_json_atomic(Path(path), execute_run(spec))
 
 
 def worker_context(specs: list[RunSpec]):
-    """Where the local executor's run processes come from: a fork server that has imported the
-    packages and built the robot terms of these runs once (:mod:`.warm`; POSIX), else ``spawn``.
-    The server starts with the first run, so it sees this process's environment at that moment; it
-    ends with this process (as the runs end with it), also while it is still warming: a run it
-    forks for a campaign already killed would run to its end and write its result."""
-    if "forkserver" not in mp.get_all_start_methods():
-        return mp.get_context("spawn")
-    from .warm import WARM_ENV, warm_configs
-
-    os.environ[WARM_ENV] = json.dumps(warm_configs([s.config for s in specs]))
-    os.environ[CAMPAIGN_PID_ENV] = str(os.getpid())
-    ctx = mp.get_context("forkserver")
-    ctx.set_forkserver_preload([f"{__package__}.warm"])
+    """Where the local executor's run processes come from: the fork server of
+    :func:`.server.start_worker_server` (started now unless it was, e.g. by ``waiter campaign``
+    before its imports), told to warm these runs' robots and objects (POSIX), else ``spawn``. The
+    server sees this process's environment at its start; it ends with this process, as the runs
+    do, also while it is still warming: a run it forks for a campaign already killed would run to
+    its end and write its result."""
+    ctx = start_worker_server()
+    send_warm_configs([s.config for s in specs])
     return ctx
 
 
 def run_local(store: CampaignStore, specs: list[RunSpec], jobs: int, on_done: Callable[[RunSpec, dict], None]) -> None:
-    os.environ.update({k: os.environ.get(k, v) for k, v in THREAD_ENV.items()})
     ctx = worker_context(specs)
     pending = deque(specs)
     running: dict = {}

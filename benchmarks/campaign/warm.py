@@ -2,43 +2,24 @@
 
 The local executor starts its runs from a fork server (POSIX) that imports this module: the heavy
 packages (MuJoCo, Pinocchio, CasADi, SciPy) and the project's modules are imported once, and an
-episode of every distinct robot, object size and planner of the campaign (the configs in
-``$LEGGED_WAITER_WARM``, JSON, set by the executor) is set up once, which caches its robot terms
-and its object path. Every run is still a process of its own, forked from this warmed state: a
+episode of every distinct robot, object size and planner of the campaign (the configs the campaign
+hands it once its runs are known: :func:`.server.send_warm_configs`) is set up once, which caches
+its robot terms and its object path. Every run is still a process of its own, forked from this warmed state: a
 crash or hang of one run costs only that run. A forked run computes what a freshly started process
 computes (the caches hold immutable CasADi functions and arrays, keyed by what they depend on).
 """
 
 from __future__ import annotations
 
-import json
 import os
 
-from .executors import CAMPAIGN_PID_ENV, end_with_parent
+from .server import CAMPAIGN_PID_ENV, end_with_parent, wait_for_warm_configs
 
 if CAMPAIGN_PID_ENV in os.environ:  # the server ends with the campaign, before its warm-up too
     end_with_parent(int(os.environ[CAMPAIGN_PID_ENV]))
 
 from ..config import config_from_dict  # noqa: E402
 from ..episode import QPExporter, run_episode  # noqa: E402,F401  (imported here, once, for every run)
-
-WARM_ENV = "LEGGED_WAITER_WARM"
-
-
-def warm_configs(configs: list[dict]) -> list[dict]:
-    """One run config per distinct (robot, object side, scenario but its seed, planner, terms
-    backend): what the robot terms and the planned object path depend on (a seed's perturbed start
-    moves the path, so seeds are not warmed one by one)."""
-    seen, out = set(), []
-    for values in configs:
-        scenario = {k: v for k, v in values.get("scenario", {}).items() if k != "seed"}
-        key = json.dumps([values.get("robot"), values.get("object", {}).get("side"), scenario,
-                          values.get("planner"), {k: values.get("controller", {}).get(k) for k in ("terms", "codegen")}],
-                         sort_keys=True, default=str)
-        if key not in seen:
-            seen.add(key)
-            out.append(values)
-    return out
 
 
 def warm(configs: list[dict]) -> None:
@@ -53,4 +34,4 @@ def warm(configs: list[dict]) -> None:
             continue
 
 
-warm(json.loads(os.environ.get(WARM_ENV, "[]")))
+warm(wait_for_warm_configs())
