@@ -2,12 +2,16 @@
 
 import os
 import stat
+import subprocess
+import time
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 import pytest
 
 from helpers import controller_at_start, swing_refs
+from wbc import codegen
 from wbc.codegen import BufferedFunction, c_compiler
 from wbc.config import ControllerConfig
 
@@ -127,6 +131,73 @@ def test_a_damaged_or_foreign_cached_library_is_rebuilt_not_loaded(tmp_path, mon
     again = _build(cache, monkeypatch)
     assert not again.cache_hit  # rebuilt
     assert np.allclose(again.outputs[0], 2 * np.sin([0.1, 0.2, 0.3]) + 0.14)  # the right code ran
+
+
+def mixing_function() -> ca.Function:
+    """Chains of products, sums, divisions and transcendental functions: where a compiler's
+    optimisation could change the bits (contraction into FMAs, reassociation), it would here."""
+    x = ca.SX.sym("x", 8)
+    y = x
+    for k in range(12):
+        y = ca.sin(y) * (1.0 + 0.1 * k) + ca.tanh(y * y / (2.0 + ca.cos(ca.vertcat(y[1:], y[0])))) - ca.sqrt(1.0 + y * y) * 0.3
+    return ca.Function("waiter_tier_probe", [x], [y, ca.sum1(y * y)], ["x"], ["y", "s"])
+
+
+def _library_of(f: ca.Function, tmp_path, flags) -> Path:
+    src = codegen.generate_c(f, tmp_path / "src")
+    return codegen.library_path(c_compiler(), src, f.name(), (), flags)
+
+
+def _wait_for(lib, seconds: float = 120.0) -> bool:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if codegen._verified(lib) and not codegen.claim_path(lib).exists():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+@needs_cc
+def test_a_large_function_runs_its_quick_build_first_and_its_optimised_build_from_the_next_start(tmp_path, monkeypatch):
+    monkeypatch.setattr(codegen, "TIERED_MIN_BYTES", 0)
+    monkeypatch.setattr(codegen, "QUICK_CFLAGS", ("-O1", "-fPIC", "-shared", "-fno-math-errno"))
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
+    f = mixing_function()
+    optimised = _library_of(f, tmp_path, codegen.CFLAGS)
+    first = BufferedFunction(f, "jit")
+    assert first.mode == "jit" and not first.cache_hit
+    assert first.library == _library_of(f, tmp_path, codegen.QUICK_CFLAGS) != optimised
+    assert _wait_for(optimised), "the detached -O2 build did not land"
+    assert not list((tmp_path / "cache").glob(".*")), "the job left its source copy or its claim"
+    second = BufferedFunction(f, "jit")
+    assert second.cache_hit and second.library == optimised
+    for x in np.random.default_rng(1).normal(scale=2.0, size=(20, 8)):
+        outs = []
+        for fn in (first, second):
+            fn.inputs[0][:] = x
+            fn()
+            outs.append([o.copy() for o in fn.outputs])
+        for a, b in zip(*outs):
+            assert np.all(np.isfinite(a)) and np.array_equal(a, b)  # the two tiers give the same bits
+
+
+@needs_cc
+def test_a_live_claim_keeps_a_second_job_from_starting_and_a_dead_one_is_taken_over(tmp_path, monkeypatch):
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
+    f = mixing_function()
+    src = codegen.generate_c(f, tmp_path / "src")
+    lib = codegen.library_path(c_compiler(), src, f.name(), (), codegen.CFLAGS)
+    claim = codegen.claim_path(lib)
+    claim.write_text(str(os.getpid()))  # a live process holds it
+    codegen._build_later(c_compiler(), src, lib, (), codegen.CFLAGS)
+    assert claim.read_text() == str(os.getpid()) and not lib.with_name(f".{lib.stem}.c").exists()
+    time.sleep(0.5)
+    assert not lib.exists()
+    gone = subprocess.Popen(["true"])
+    gone.wait()
+    claim.write_text(str(gone.pid))  # a job that died
+    codegen._build_later(c_compiler(), src, lib, (), codegen.CFLAGS)
+    assert _wait_for(lib) and codegen._verified(lib)
 
 
 def test_a_failing_compiler_falls_back_to_the_vm_with_its_error(tmp_path, monkeypatch):

@@ -52,6 +52,32 @@ def test_symbolic_terms_equal_pinocchio_at_random_states(robot):
             assert np.allclose(_dense(sym, name), _dense(num, name), rtol=0, atol=1e-8), name
 
 
+@pytest.mark.skipif(c_compiler() is None, reason="no C compiler on this machine")
+def test_a_start_with_the_terms_in_the_cache_index_loads_them_without_the_graph(robot, tmp_path, monkeypatch):
+    """The second start finds the optimised library through the index and builds no graph; its
+    terms are the built function's to the bit. A library missing from the cache (or another robot)
+    finds nothing, and the graph is built and compiled as on a first start."""
+    from wbc import codegen
+    from wbc.robot_terms_symbolic import SymbolicRobotTerms, terms_index
+
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(codegen, "TIERED_MIN_BYTES", 1 << 40)  # one -O2 build: the index names it at once
+    first = SymbolicRobotTerms(robot, "jit")
+    first.compiled.wait()
+    assert first._function is not None and not first.compiled.cache_hit
+    second = SymbolicRobotTerms(robot, "jit")
+    assert second._function is None and second.compiled.library == first.compiled.library
+    for q, v in _random_states(robot, 4, seed=2):
+        first.update(q, v)
+        second.update(q, v)
+        assert np.array_equal(first.vector, second.vector)
+    assert second._function is None  # evaluating did not build it either
+    assert terms_index(robot, "adam") != terms_index(Robot(object_side=robot.object_side + 0.01), "adam")
+    first.compiled.library.unlink()
+    third = SymbolicRobotTerms(robot, "jit")
+    assert third._function is not None and not third.compiled.cache_hit
+
+
 def test_mass_matrix_rate_is_c_plus_c_transpose_times_v(robot):
     """dM/dt v of both backends against a central difference of M along the motion."""
     f, _ = build_terms_function(robot)

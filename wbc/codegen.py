@@ -3,7 +3,9 @@
 Two back ends, chosen by ``mode`` (``controller.codegen``):
 - ``"jit"``: the function's C code (CasADi's code generator) is compiled with the system C compiler
   into a shared library, cached on disk under a key made of the generated source, the compiler and
-  its flags, then loaded with ``casadi.external``; a second start does not recompile.
+  its flags, then loaded with ``casadi.external``; a second start does not recompile. Large
+  functions are compiled in two tiers: quickly on the first start, optimised by a detached job for
+  the next (:data:`QUICK_CFLAGS`).
 - ``"vm"``: CasADi's own virtual machine, for machines without a C compiler.
 - ``"auto"``: ``jit`` when a compiler is found, else ``vm``.
 In all cases the call goes through ``Function.buffer()``: no NumPy <-> DM conversion per call.
@@ -20,9 +22,9 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import threading
@@ -35,13 +37,21 @@ import numpy as np
 
 from robots.errors import UnknownNameError
 
+from .library_install import claim_path, digest, install
+
 MODES = ("auto", "jit", "vm")
 CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-math-errno").split())
-"""Compiler flags of the generated functions ($LEGGED_WAITER_CFLAGS overrides them). -O1 compiles these
-long straight-line functions 1.6x faster but the tick's call runs about 10 % slower; neither
-contracts floating-point operations, so both give the same bits. The first start's compile time
-is shortened instead by compiling the robot terms beside the controller's tick
-(``BufferedFunction(background=True)``)."""
+"""Compiler flags of the generated functions ($LEGGED_WAITER_CFLAGS overrides them, and then every
+function is compiled once with them, untiered)."""
+QUICK_CFLAGS = () if "LEGGED_WAITER_CFLAGS" in os.environ else ("-O1", "-fPIC", "-shared", "-fno-math-errno")
+"""The first start's tier of a large generated function (:data:`TIERED_MIN_BYTES`): -O1 compiles
+these long straight-line functions about 1.6x faster than -O2 and its call runs about 10 % slower;
+neither contracts floating-point operations (no FMA without -march on x86-64, no reassociation), so
+both tiers give the same bits. The -O2 library is then built by a detached job into the cache and
+loaded from the next start on (:func:`compile_cached`)."""
+TIERED_MIN_BYTES = 200_000
+"""Generated C at least this large is compiled in two tiers (the QP function, the robot terms);
+smaller functions compile in well under a second and are built once at -O2."""
 SOURCE_CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O3 -fPIC -shared -fno-math-errno").split())
 """Compiler flags of the package's own C (:func:`compile_source`: loops over the QP's blocks and the
 state's arrays, small to compile): -O3 vectorises their element-wise loops (no contraction, no
@@ -123,54 +133,147 @@ def daqp_link() -> tuple[str, ...]:
     return (f"-I{root / 'include'}", f"-L{root}", "-ldaqp", f"-Wl,-rpath,{root}")
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _verified(lib: Path) -> bool:
     """The cached library and its digest are files only this user can write (in a directory only this
     user can write, :func:`cache_dir`), and the library matches the digest recorded when it was installed."""
     stamp = lib.with_suffix(".sha256")
     try:
         return (lib.is_file() and stamp.is_file() and not lib.is_symlink() and not stamp.is_symlink()
-                and not _not_private(lib) and not _not_private(stamp) and stamp.read_text().strip() == _digest(lib))
+                and not _not_private(lib) and not _not_private(stamp) and stamp.read_text().strip() == digest(lib))
     except OSError:
         return False
 
 
-def _install(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tuple[str, ...]) -> None:
-    """Compile ``src`` beside ``lib`` and move it (then its digest) into place atomically."""
-    tmp_lib = lib.with_name(f".{lib.name}.{os.getpid()}.tmp")
-    cmd = [cc, *flags, str(src), "-o", str(tmp_lib), *link, "-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0:
-        tmp_lib.unlink(missing_ok=True)
-        err = (res.stderr or res.stdout).strip().splitlines()
-        raise CompileError(f"{Path(cc).name} failed on {src.name} (exit {res.returncode}): " + " | ".join(err[-6:]))
-    digest = _digest(tmp_lib)
-    tmp_stamp = lib.with_name(f".{lib.stem}.sha256.{os.getpid()}.tmp")
-    tmp_stamp.write_text(digest + "\n")
-    os.replace(tmp_lib, lib)  # atomic: concurrent workers never load a torn library
-    os.replace(tmp_stamp, lib.with_suffix(".sha256"))
+def source_digest(src: Path, link: tuple[str, ...] = ()) -> str:
+    """What a library of C file ``src`` is built from: the source and the archives ``link`` names."""
+    h = hashlib.sha256(src.read_bytes())
+    for a in link:
+        if Path(a).is_file():
+            h.update(Path(a).read_bytes())
+    return h.hexdigest()
+
+
+def _library_at(cc: str, source: str, name: str, link: tuple[str, ...], flags: tuple[str, ...]) -> Path:
+    key = hashlib.sha256(" ".join((source, *flags, *link, cc)).encode()).hexdigest()[:20]
+    return cache_dir() / f"{name}_{key}.so"
+
+
+def library_path(cc: str, src: Path, name: str, link: tuple[str, ...], flags: tuple[str, ...]) -> Path:
+    """Where the library of C file ``src`` compiled by ``cc`` with ``flags`` lives in the cache: keyed
+    by the source, the flags, the compiler and the archives ``link`` names."""
+    return _library_at(cc, source_digest(src, link), name, link, flags)
+
+
+def _index_path(name: str, index: str) -> Path:
+    return cache_dir() / f"{name}_{hashlib.sha256(index.encode()).hexdigest()[:20]}.index"
+
+
+def indexed_library(name: str, index: str, link: tuple[str, ...] = ()) -> Path | None:
+    """The verified optimised (:data:`CFLAGS`) library that :func:`compile_cached` recorded for the
+    function ``name`` under ``index`` (a digest of everything the function is built from), or None
+    (no compiler, no usable cache, no record, or its library missing or not verified): a caller can
+    then load the function without building its expression graph again."""
+    cc = c_compiler()
+    if cc is None:
+        return None
+    try:
+        path = _index_path(name, index)
+        if not path.is_file() or path.is_symlink() or _not_private(path):
+            return None
+        lib = _library_at(cc, str(json.loads(path.read_text())["source"]), name, link, CFLAGS)
+    except (OSError, ValueError, KeyError, TypeError, CompileError):
+        return None
+    return lib if _verified(lib) else None
+
+
+def _record_index(name: str, index: str, source: str) -> None:
+    path = _index_path(name, index)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(json.dumps({"source": source}) + "\n")
+        os.replace(tmp, path)
+    except OSError:  # a read-only cache: the next start builds the graph again
+        tmp.unlink(missing_ok=True)
+
+
+def _build(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tuple[str, ...], notice: str, how: str = "") -> None:
+    if notice:
+        print(notice.format(kb=src.stat().st_size // 1024, dir=lib.parent, how=how), file=sys.stderr, flush=True)
+    try:
+        error = install(cc, src, lib, link, flags)
+    except OSError as exc:  # a read-only or full cache
+        raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
+    if error:
+        raise CompileError(error)
 
 
 def _cached_library(cc: str, src: Path, name: str, link: tuple[str, ...], notice: str,
                     flags: tuple[str, ...] = CFLAGS) -> tuple[Path, bool]:
-    """The verified library of C file ``src`` in the cache, compiled with ``flags`` (and ``notice``
-    printed) unless it is there; keyed by the source, the flags, the compiler and the archives
-    ``link`` names."""
-    code = src.read_bytes() + b"".join(Path(a).read_bytes() for a in link if Path(a).is_file())
-    key = hashlib.sha256(code + " ".join((*flags, *link)).encode() + cc.encode()).hexdigest()[:20]
-    lib = cache_dir() / f"{name}_{key}.so"
-    cached = _verified(lib)
-    if not cached:
-        if notice:
-            print(notice.format(kb=src.stat().st_size // 1024, dir=lib.parent), file=sys.stderr, flush=True)
+    """The verified library of C file ``src`` in the cache (and whether it was there), compiled with
+    ``flags`` (``notice`` printed) unless it is. Generated C of :data:`TIERED_MIN_BYTES` or more is
+    tiered: while its ``flags`` library is missing, its :data:`QUICK_CFLAGS` library is used (compiled
+    now if it is missing too) and the ``flags`` one is built by a detached job for later starts."""
+    lib = library_path(cc, src, name, link, flags)
+    if _verified(lib):
+        return lib, True
+    if QUICK_CFLAGS and flags == CFLAGS and src.stat().st_size >= TIERED_MIN_BYTES and hasattr(os, "posix_spawn"):
+        quick = library_path(cc, src, name, link, QUICK_CFLAGS)
+        cached = _verified(quick)
+        if not cached:
+            _build(cc, src, quick, link, QUICK_CFLAGS, notice, f" at {QUICK_CFLAGS[0]}, its {flags[0]} build following "
+                   "in the background for the next start")
+        _build_later(cc, src, lib, link, flags)
+        return quick, cached
+    _build(cc, src, lib, link, flags, notice)
+    return lib, False
+
+
+def _claimed(claim: Path) -> bool:
+    """Whether a live job holds ``claim`` (a claim being written, or of a job that died, is not held
+    after a minute)."""
+    try:
+        text, age = claim.read_text().strip(), time.time() - claim.stat().st_mtime
+    except OSError:
+        return False
+    if not text.isdigit():
+        return age < 60
+    try:
+        os.kill(int(text), 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass
+    return age < 1800
+
+
+def _build_later(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tuple[str, ...]) -> None:
+    """Start a detached job (:mod:`wbc.library_install`) that builds ``lib`` from a copy of ``src``,
+    unless another live job has claimed it; a cache that cannot take the claim or the copy gets no job."""
+    claim = claim_path(lib)
+    for _ in range(2):
         try:
-            _install(cc, src, lib, link, flags)
-        except OSError as exc:  # a read-only or full cache
-            raise CacheError(f"the compile cache {lib.parent} cannot be written ({exc.strerror or exc})") from None
-    return lib, cached
+            fd = os.open(claim, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+            break
+        except FileExistsError:
+            if _claimed(claim):
+                return
+            claim.unlink(missing_ok=True)
+        except OSError:
+            return
+    else:
+        return
+    try:
+        copy = lib.with_name(f".{lib.stem}.c")
+        shutil.copyfile(src, copy)
+        job = Path(__file__).with_name("library_install.py")
+        pid = os.posix_spawn(sys.executable, [sys.executable, str(job), cc, str(copy), str(lib), *flags, "--", *link],
+                             os.environ, setsid=True, file_actions=[(os.POSIX_SPAWN_OPEN, fd_, os.devnull, os.O_RDWR, 0)
+                                                                    for fd_ in (0, 1, 2)])
+        os.write(fd, str(pid).encode())
+    except OSError:
+        claim.unlink(missing_ok=True)
+    finally:
+        os.close(fd)
 
 
 def _compiler(what: str) -> str:
@@ -180,26 +283,32 @@ def _compiler(what: str) -> str:
     return cc
 
 
-def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True) -> tuple[ca.Function, float, bool, Path]:
+def compile_cached(f: ca.Function, link: tuple[str, ...] = (), notice: bool = True,
+                   index: str | None = None) -> tuple[ca.Function, float, bool, Path]:
     """Compile ``f`` to a shared library (cached, verified); return (external function, seconds,
     was_cached, the library's path).
 
-    ``link``: extra compiler arguments (include directories, static libraries). Raises
-    :class:`CompileError` when there is no compiler or the compiler fails.
+    ``link``: extra compiler arguments (include directories, static libraries). ``index``: a digest
+    of everything ``f`` is built from, under which its source is recorded for
+    :func:`indexed_library`. Raises :class:`CompileError` when there is no compiler or the compiler
+    fails.
     """
     cc = _compiler(f.name())
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        msg = (f"legged-waiter: compiling {f.name()} ({{kb}} kB of C; seconds, once) into {{dir}} "
+        msg = (f"legged-waiter: compiling {f.name()} ({{kb}} kB of C{{how}}; seconds, once) into {{dir}} "
                "(set LEGGED_WAITER_CACHE to move it); later runs load it from there") if notice else ""
-        lib, cached = _cached_library(cc, generate_c(f, Path(tmp)), f.name(), link, msg)
+        src = generate_c(f, Path(tmp))
+        lib, cached = _cached_library(cc, src, f.name(), link, msg)
+        if index is not None:
+            _record_index(f.name(), index, source_digest(src, link))
     try:
         ext = ca.external(f.name(), str(lib))
     except RuntimeError:
         if not cached:
             raise
         lib.unlink(missing_ok=True)  # verified but unloadable (e.g. another machine's build): rebuild once
-        return compile_cached(f, link, notice)
+        return compile_cached(f, link, notice, index)
     return ext, time.perf_counter() - t0, cached, lib
 
 
@@ -261,8 +370,8 @@ class BufferedFunction:
     """
 
     def __init__(self, f: ca.Function, mode: str = "auto", *, inputs: list | None = None, outputs: list | None = None,
-                 link: tuple[str, ...] = (), background: bool = False) -> None:
-        self._source, self._link = f, link
+                 link: tuple[str, ...] = (), background: bool = False, index: str | None = None) -> None:
+        self._source, self._link, self._index = f, link, index
         self._cannot_fail = f.is_a("SXFunction") and not f.get_function()
         self.mode = resolve_mode(mode)
         self.compile_time_s = 0.0
@@ -276,6 +385,23 @@ class BufferedFunction:
             self._compiling.start()
         else:
             self._compile()
+        self._bind(f, inputs, outputs)
+
+    @classmethod
+    def from_library(cls, library: Path, name: str, *, inputs: list | None = None, outputs: list | None = None,
+                     cannot_fail: bool = False) -> "BufferedFunction":
+        """The function ``name`` of a verified cached library (:func:`indexed_library`) bound as a
+        compiled one is, without its expression graph (``cannot_fail``: the graph was of SX
+        operations alone, see the class)."""
+        self = cls.__new__(cls)
+        f = ca.external(name, str(library))
+        self._source, self._link, self._index, self._cannot_fail = f, (), None, cannot_fail
+        self.mode, self.compile_time_s, self.cache_hit, self.library, self.fallback_reason = "jit", 0.0, True, library, ""
+        self._compiling, self.f = None, f
+        self._bind(f, inputs, outputs)
+        return self
+
+    def _bind(self, f: ca.Function, inputs: list | None, outputs: list | None) -> None:
         self.inputs = list(inputs) if inputs is not None else [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
         for i, a in enumerate(self.inputs):
             if a.size != f.nnz_in(i) or a.dtype != np.float64 or not a.flags.c_contiguous:
@@ -300,7 +426,7 @@ class BufferedFunction:
             self.f = f
             return
         try:
-            self.f, self.compile_time_s, self.cache_hit, self.library = compile_cached(f, self._link)
+            self.f, self.compile_time_s, self.cache_hit, self.library = compile_cached(f, self._link, index=self._index)
         except CompileError as exc:
             warnings.warn(f"{exc}; evaluating {f.name()} in CasADi's VM instead (slower)", RuntimeWarning, stacklevel=3)
             self.fallback_reason = str(exc)

@@ -35,7 +35,7 @@ import pinocchio as pin
 
 from robots import OBJECT_FRAME, Robot
 
-from .codegen import BufferedFunction
+from .codegen import BufferedFunction, indexed_library, resolve_mode
 from .robot_terms import TERM_BLOCKS, TermVector
 from .symbolic import quat_wxyz_to_matrix
 
@@ -239,20 +239,61 @@ def _terms_function(robot: Robot, backend: str) -> ca.Function:
     return ca.Function("robot_terms", [q, v], [ca.densify(ca.cse(terms))], ["q", "v"], ["terms"])
 
 
+_GRAPH_SOURCES = ("robot_terms_symbolic.py", "robot_terms.py", "symbolic.py")
+"""The modules whose code makes the terms' expression graph (the blocks, their order, the state maps)."""
+
+
+def terms_index(robot: Robot, backend: str) -> str:
+    """What the compiled terms function is built from, for the compile cache's index
+    (:func:`~wbc.codegen.indexed_library`): :func:`model_key`, the code of the modules that make the
+    graph, and the versions of CasADi, NumPy and the backend library."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    h = hashlib.sha256(model_key(robot, backend).encode())
+    for name in _GRAPH_SOURCES:
+        h.update(Path(__file__).with_name(name).read_bytes())
+    try:
+        library = version("adam-robotics") if backend == "adam" else pin.__version__
+    except PackageNotFoundError:
+        library = "?"
+    h.update(repr((ca.__version__, np.__version__, library)).encode())
+    return h.hexdigest()
+
+
 class SymbolicRobotTerms(TermVector):
     """The terms from a compiled CasADi function of (q, v): the same blocks and :attr:`vector` layout
-    as :class:`~wbc.robot_terms.RobotTerms`; the function writes straight into :attr:`vector`."""
+    as :class:`~wbc.robot_terms.RobotTerms`; the function writes straight into :attr:`vector`.
+
+    A start that finds this robot's optimised library in the compile cache's index
+    (:func:`terms_index`) loads it without building the expression graph (about a second of
+    adam's symbolic algorithms); :attr:`function` builds the graph when it is asked for."""
 
     mode = "symbolic"
 
     def __init__(self, robot: Robot, codegen: str = "auto") -> None:
         super().__init__(robot.nv)
         self.robot = robot
-        self.function, name = build_terms_function(robot)
-        self.backend = describe_backend(name)
+        self._backend_name = available_backend()
+        self.backend = describe_backend(self._backend_name)
+        self._function: ca.Function | None = None
         log.info("symbolic robot terms from %s", self.backend)
-        self.compiled = BufferedFunction(self.function, codegen, outputs=[self.vector], background=True)
+        index = terms_index(robot, self._backend_name)
+        library = indexed_library("robot_terms", index) if resolve_mode(codegen) == "jit" else None
+        try:
+            self.compiled = None if library is None else BufferedFunction.from_library(
+                library, "robot_terms", outputs=[self.vector], cannot_fail=True)
+        except RuntimeError:  # recorded but unloadable: built and compiled as on a first start
+            self.compiled = None
+        if self.compiled is None:
+            self.compiled = BufferedFunction(self.function, codegen, outputs=[self.vector], background=True, index=index)
         self._q, self._v = self.compiled.inputs
+
+    @property
+    def function(self) -> ca.Function:
+        """``robot_terms(q, v) -> terms``, the symbolic function (:func:`build_terms_function`)."""
+        if self._function is None:
+            self._function = build_terms_function(self.robot, self._backend_name)[0]
+        return self._function
 
     @property
     def compile_time_s(self) -> float:

@@ -1,0 +1,66 @@
+"""Compile one C file into a verified shared library of the compile cache (standard library only).
+
+:mod:`wbc.codegen` calls :func:`install` in its own process, and runs this file as a detached job
+(``python library_install.py CC SOURCE LIBRARY FLAGS... -- LINK...``) to build the optimised tier
+of a large generated function after a run has started on its quickly compiled one
+(:func:`wbc.codegen.compile_cached`). The job runs at a lower priority, installs the library the
+same way (compiled beside it, then moved into place with its digest, so that no process ever loads
+a torn library), deletes its copy of the source and its claim, and says nothing: a job that fails
+leaves the quick tier in use, and the next start claims the build again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+
+def digest(path: Path) -> str:
+    """The SHA-256 of the file's bytes (hex), the check a cached library is loaded against."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def install(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tuple[str, ...]) -> str:
+    """Compile ``src`` with ``flags`` beside ``lib`` and move it (then its digest) into place
+    atomically; return '' on success, else the compiler's last lines of error output."""
+    tmp_lib = lib.with_name(f".{lib.name}.{os.getpid()}.tmp")
+    cmd = [cc, *flags, str(src), "-o", str(tmp_lib), *link, "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        tmp_lib.unlink(missing_ok=True)
+        err = (res.stderr or res.stdout).strip().splitlines()
+        return f"{Path(cc).name} failed on {src.name} (exit {res.returncode}): " + " | ".join(err[-6:])
+    tmp_stamp = lib.with_name(f".{lib.stem}.sha256.{os.getpid()}.tmp")
+    tmp_stamp.write_text(digest(tmp_lib) + "\n")
+    os.replace(tmp_lib, lib)  # atomic: concurrent workers never load a torn library
+    os.replace(tmp_stamp, lib.with_suffix(".sha256"))
+    return ""
+
+
+def claim_path(lib: Path) -> Path:
+    """The file that says a detached job is building ``lib`` (it holds the job's process id)."""
+    return lib.with_name(f".{lib.name}.building")
+
+
+def main(argv: list[str]) -> int:
+    cc, src, lib = argv[0], Path(argv[1]), Path(argv[2])
+    sep = argv.index("--")
+    flags, link = tuple(argv[3:sep]), tuple(argv[sep + 1:])
+    try:
+        os.nice(10)  # the run that started it keeps its core
+    except OSError:
+        pass
+    try:
+        return 1 if install(cc, src, lib, link, flags) else 0
+    except OSError:  # the cache went away or filled up: the quick tier stays in use
+        return 1
+    finally:
+        src.unlink(missing_ok=True)
+        claim_path(lib).unlink(missing_ok=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
