@@ -3,6 +3,7 @@
 import os
 import stat
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -161,6 +162,7 @@ def _wait_for(lib, seconds: float = 120.0) -> bool:
 def test_a_large_function_runs_its_quick_build_first_and_its_optimised_build_from_the_next_start(tmp_path, monkeypatch):
     monkeypatch.setattr(codegen, "TIERED_MIN_BYTES", 0)
     monkeypatch.setattr(codegen, "QUICK_CFLAGS", ("-O1", "-fPIC", "-shared", "-fno-math-errno"))
+    monkeypatch.setattr(codegen, "DEFER_OPTIMISED", False)  # the job need not wait for this test session to end
     monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
     f = mixing_function()
     optimised = _library_of(f, tmp_path, codegen.CFLAGS)
@@ -183,6 +185,7 @@ def test_a_large_function_runs_its_quick_build_first_and_its_optimised_build_fro
 
 @needs_cc
 def test_a_live_claim_keeps_a_second_job_from_starting_and_a_dead_one_is_taken_over(tmp_path, monkeypatch):
+    monkeypatch.setattr(codegen, "DEFER_OPTIMISED", False)
     monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
     f = mixing_function()
     src = codegen.generate_c(f, tmp_path / "src")
@@ -198,6 +201,23 @@ def test_a_live_claim_keeps_a_second_job_from_starting_and_a_dead_one_is_taken_o
     claim.write_text(str(gone.pid))  # a job that died
     codegen._build_later(c_compiler(), src, lib, (), codegen.CFLAGS)
     assert _wait_for(lib) and codegen._verified(lib)
+
+
+@needs_cc
+def test_the_optimised_build_waits_for_the_process_that_started_it(tmp_path, monkeypatch):
+    """The job compiles only once the process it follows has ended: it takes no core from its run."""
+    from wbc import library_install
+
+    monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
+    src = codegen.generate_c(mixing_function(), tmp_path / "src")
+    lib = codegen.library_path(c_compiler(), src, "waiter_tier_probe", (), codegen.CFLAGS)
+    starter = subprocess.Popen(["sleep", "3"])
+    job = subprocess.Popen([sys.executable, library_install.__file__, c_compiler(), str(src), str(lib), str(starter.pid),
+                            *codegen.CFLAGS, "--"])
+    time.sleep(1.5)
+    assert job.poll() is None and not lib.exists()  # still waiting
+    starter.wait()
+    assert job.wait(timeout=120) == 0 and codegen._verified(lib)
 
 
 def test_a_failing_compiler_falls_back_to_the_vm_with_its_error(tmp_path, monkeypatch):

@@ -37,7 +37,7 @@ import numpy as np
 
 from robots.errors import UnknownNameError
 
-from .library_install import claim_path, digest, install
+from .library_install import MAX_WAIT_S, alive, claim_path, digest, install
 
 MODES = ("auto", "jit", "vm")
 CFLAGS = tuple(os.environ.get("LEGGED_WAITER_CFLAGS", "-O2 -fPIC -shared -fno-math-errno").split())
@@ -47,8 +47,13 @@ QUICK_CFLAGS = () if "LEGGED_WAITER_CFLAGS" in os.environ else ("-O1", "-fPIC", 
 """The first start's tier of a large generated function (:data:`TIERED_MIN_BYTES`): -O1 compiles
 these long straight-line functions about 1.6x faster than -O2 and its call runs about 10 % slower;
 neither contracts floating-point operations (no FMA without -march on x86-64, no reassociation), so
-both tiers give the same bits. The -O2 library is then built by a detached job into the cache and
-loaded from the next start on (:func:`compile_cached`)."""
+both tiers give the same bits. The -O2 library is then built by a detached job into the cache once
+this process has ended (:data:`DEFER_OPTIMISED`) and loaded from the next start on
+(:func:`compile_cached`)."""
+DEFER_OPTIMISED = True
+"""The detached job of the optimised tier waits for this process to end (at most
+:data:`~wbc.library_install.MAX_WAIT_S`) before it compiles: it then takes no core from this
+process's set-up or its run."""
 TIERED_MIN_BYTES = 200_000
 """Generated C at least this large is compiled in two tiers (the QP function, the robot terms);
 smaller functions compile in well under a second and are built once at -O2."""
@@ -220,8 +225,8 @@ def _cached_library(cc: str, src: Path, name: str, link: tuple[str, ...], notice
         quick = library_path(cc, src, name, link, QUICK_CFLAGS)
         cached = _verified(quick)
         if not cached:
-            _build(cc, src, quick, link, QUICK_CFLAGS, notice, f" at {QUICK_CFLAGS[0]}, its {flags[0]} build following "
-                   "in the background for the next start")
+            _build(cc, src, quick, link, QUICK_CFLAGS, notice, f" at {QUICK_CFLAGS[0]}, its {flags[0]} build in the "
+                   "background after this run, for the next start")
         _build_later(cc, src, lib, link, flags)
         return quick, cached
     _build(cc, src, lib, link, flags, notice)
@@ -237,13 +242,7 @@ def _claimed(claim: Path) -> bool:
         return False
     if not text.isdigit():
         return age < 60
-    try:
-        os.kill(int(text), 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        pass
-    return age < 1800
+    return alive(int(text)) and age < MAX_WAIT_S + 1200  # a job waits, then compiles for well under 20 min
 
 
 def _build_later(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tuple[str, ...]) -> None:
@@ -266,7 +265,8 @@ def _build_later(cc: str, src: Path, lib: Path, link: tuple[str, ...], flags: tu
         copy = lib.with_name(f".{lib.stem}.c")
         shutil.copyfile(src, copy)
         job = Path(__file__).with_name("library_install.py")
-        pid = os.posix_spawn(sys.executable, [sys.executable, str(job), cc, str(copy), str(lib), *flags, "--", *link],
+        after = str(os.getpid() if DEFER_OPTIMISED else 0)
+        pid = os.posix_spawn(sys.executable, [sys.executable, str(job), cc, str(copy), str(lib), after, *flags, "--", *link],
                              os.environ, setsid=True, file_actions=[(os.POSIX_SPAWN_OPEN, fd_, os.devnull, os.O_RDWR, 0)
                                                                     for fd_ in (0, 1, 2)])
         os.write(fd, str(pid).encode())
