@@ -153,14 +153,17 @@ class WholeBodyController:
         self.fused = cfg.tick == "fused"
         self.structured: StructuredDaqp | None = None
         p = np.zeros(builder.n_params)
-        self.post_function = builder.post_function(self._post_outputs)
+        self.post_function = f = builder.post_function(self._post_outputs)
+        self._x = np.zeros(self.layout.size)
+        self._post_flat = np.zeros(sum(f.nnz_out(i) for i in range(f.n_out())))  # every output, one after another
+        self.post = BufferedFunction(f, mode, inputs=[self.terms.vector, p, self._x], outputs=_split(self._post_flat, f),
+                                     background=True)  # compiles beside the QP function (else the first tick waits for it)
         if self.fused:
             self.function = builder.tick_function("daqp", conic_options("daqp", cfg.solver_settings), self.post_function)
             self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p], link=daqp_link())
         else:
             self.function = builder.qp_function()
             self.compiled = BufferedFunction(self.function, mode, inputs=[self.terms.vector, p])
-        self._x = np.zeros(self.layout.size)
         if cfg.tick == "structured" or auto_daqp:
             opts = backend_options("daqp", cfg.solver_settings)
             self._x_new = np.zeros(self.layout.size)
@@ -168,10 +171,6 @@ class WholeBodyController:
                 builder.hessian_sparsity(), self.compiled.output_buffer("lba").size,
                 {k: self.compiled.output_buffer(k) for k in ("H", "g", "A", "lba", "uba", "lbz", "ubz")}, self._x_new,
                 opts.get("primal_tol"), opts.get("iter_limit", profile(cfg.solver_settings).max_iter))
-        f = self.post_function
-        self._post_flat = np.zeros(sum(f.nnz_out(i) for i in range(f.n_out())))  # every output, one after another
-        self.post = BufferedFunction(f, mode, inputs=[self.terms.vector, p, self._x], outputs=_split(self._post_flat, f),
-                                     background=True)
         self.params = Params(builder.params, p)
         self.params["half_side"][:] = self.obj.side / 2.0
         self._p_refs = self.params.span(REFERENCES)
