@@ -5,9 +5,10 @@
 tier of a large generated function after a run has started on its quickly compiled one
 (:func:`wbc.codegen.compile_cached`). The job waits until the process AFTER has ended (at most
 :data:`MAX_WAIT_S`; AFTER 0: no wait), so that it takes no core from the run it follows, then runs
-at a lower priority, installs the library the same way (compiled beside it, then moved into place with its digest, so that no process ever loads
-a torn library), deletes its copy of the source and its claim, and says nothing: a job that fails
-leaves the quick tier in use, and the next start claims the build again.
+at a lower priority, installs the library the same way (compiled beside it, then moved into place
+with its digest, so that no process ever loads a torn library), deletes its copy of the source and
+its claim, and says nothing: a job that fails leaves the quick tier in use, and the next start
+claims the build again.
 """
 
 from __future__ import annotations

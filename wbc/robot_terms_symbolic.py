@@ -246,8 +246,11 @@ _GRAPH_SOURCES = ("robot_terms_symbolic.py", "robot_terms.py", "symbolic.py")
 def terms_index(robot: Robot, backend: str) -> str:
     """What the compiled terms function is built from, for the compile cache's index
     (:func:`~wbc.codegen.indexed_library`): :func:`model_key`, the code of the modules that make the
-    graph, and the versions of CasADi, NumPy and the backend library."""
+    graph, and the versions of CasADi, NumPy, MuJoCo (adam reads the model MuJoCo compiles from the
+    file that :func:`model_key` hashes) and the backend library."""
     from importlib.metadata import PackageNotFoundError, version
+
+    import mujoco
 
     h = hashlib.sha256(model_key(robot, backend).encode())
     for name in _GRAPH_SOURCES:
@@ -256,7 +259,7 @@ def terms_index(robot: Robot, backend: str) -> str:
         library = version("adam-robotics") if backend == "adam" else pin.__version__
     except PackageNotFoundError:
         library = "?"
-    h.update(repr((ca.__version__, np.__version__, library)).encode())
+    h.update(repr((ca.__version__, np.__version__, mujoco.__version__, library)).encode())
     return h.hexdigest()
 
 
