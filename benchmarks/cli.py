@@ -207,10 +207,14 @@ def cmd_compare(args) -> int:
     for item in args.campaigns:
         label, sep, directory = item.partition("=")
         if not sep or not label or not directory:
-            raise WaiterError(f"compare: {item!r} is not LABEL=DIR (e.g. consistent=results/paper)")
-        campaigns[label] = directory
+            raise WaiterError(f"compare: {item!r} is not LABEL=DIR or LABEL=DIR:VARIANT (e.g. consistent=results/paper)")
+        variant = None
+        head, colon, tail = directory.rpartition(":")
+        if colon and not Path(directory).is_dir() and head and tail:
+            directory, variant = head, tail
+        campaigns[label] = (directory, variant)
     if out:
-        inputs = [(f"{label}'s {name}", Path(d) / name) for label, d in campaigns.items()
+        inputs = [(f"{label}'s {name}", Path(d) / name) for label, (d, _) in campaigns.items()
                   for name in ("runs.csv", "campaign.json")]
         refuse_clashes(inputs, [("--out", out), ("--out's table", out.with_suffix(".csv"))])
     table, text = compare(campaigns)
@@ -355,7 +359,8 @@ EXAMPLES = {
                  "waiter campaign quick --retry-failed --out runs/quick"],
     "config": ["waiter config --set planner.name=ocp > my.toml && waiter run my.toml"],
     "analyze": ["waiter analyze results/paper"],
-    "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md"],
+    "compare": ["waiter compare consistent=results/paper paper=results/paper_formulation --out results/formulations.md",
+                "waiter compare daqp=results/paper_controller:daqp aul=results/paper_controller:aul"],
     "plot": ["waiter plot results/paper"],
     "solvers": ["waiter solvers", "waiter run --set controller.solver=$(waiter solvers | sed -n 2p)   # the second usable one"],
     "latency": ["waiter latency --solvers daqp,clarabel --scenes walk,course --seconds 4",
@@ -451,7 +456,8 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("dir", help="campaign directory (holds runs.csv)")
     a.set_defaults(func=cmd_analyze)
     m = add("compare", "the ANOVAs of campaigns over the same factors side by side (F, p, direction per source)")
-    m.add_argument("campaigns", nargs="+", metavar="LABEL=DIR", help="a label and a campaign directory, two or more")
+    m.add_argument("campaigns", nargs="+", metavar="LABEL=DIR[:VARIANT]",
+                   help="a label and a campaign directory, two or more; DIR:VARIANT takes the runs of one of its variants")
     m.add_argument("--out", metavar="FILE", help="also write the table as Markdown at FILE and as CSV beside it")
     m.set_defaults(func=cmd_compare)
     p = add("plot", "the campaign's figures (PNG + SVG) in DIR/plots/")

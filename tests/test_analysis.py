@@ -131,6 +131,35 @@ def test_compare_puts_two_campaigns_side_by_side(tmp_path):
     assert "object.friction:object.side" in r.index and "| R | object.friction |" in text
 
 
+def test_compare_takes_the_variants_of_one_campaign_apart(tmp_path):
+    """``DIR:VARIANT`` compares the variants of one table as separate campaigns: each variant's ANOVA
+    is its own runs' (friction matters in one, side in the other; the first the same table as its
+    runs stored alone give), and an unknown variant is an error
+    naming the variants there are."""
+    from benchmarks.campaign.analysis import compare
+    from robots.errors import WaiterError
+
+    one, two = _synthetic(tmp_path, reps=5, seed=6), _synthetic(tmp_path, reps=5, seed=7)
+    two["R"] = 0.3 + np.random.default_rng(8).normal(0, 0.02, len(two)) + np.where(two["object.side"] > 0.08, 0.1, 0.0)
+    both = pd.concat([one.assign(variant="a"), two.assign(variant="b")], ignore_index=True)
+    both.to_csv(tmp_path / "runs.csv", index=False)
+    (tmp_path / "campaign.json").write_text(json.dumps({"name": "two", "factors": ["object.friction", "object.side", "variant"],
+                                                        "variants": [{"label": "a"}, {"label": "b"}]}))
+    table, text = compare({"A": (tmp_path, "a"), "B": (tmp_path, "b")})
+    r = table[(table["metric"] == "R")].set_index("source")
+    assert "variant" not in r.index
+    assert r.loc["object.friction", "A significant"] and not r.loc["object.friction", "B significant"]
+    assert r.loc["object.side", "B significant"]
+    assert f"`{tmp_path}:a`): 30 runs" in text
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    _synthetic(alone, reps=5, seed=6)
+    apart, _ = compare({"A": alone, "B": (tmp_path, "b")})
+    pd.testing.assert_frame_equal(apart, table)
+    with pytest.raises(WaiterError, match="no variant 'c'.*its variants: a, b"):
+        compare({"A": (tmp_path, "a"), "C": (tmp_path, "c")})
+
+
 def test_analysis_of_a_missing_directory_is_a_clear_error(tmp_path):
     from robots.errors import WaiterError
 

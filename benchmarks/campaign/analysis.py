@@ -309,21 +309,38 @@ def analyze(directory: str | Path) -> str:
     return text
 
 
-def compare(campaigns: dict[str, str | Path]) -> tuple[pd.DataFrame, str]:
+def one_variant(df: pd.DataFrame, variant: str, directory: str | Path) -> pd.DataFrame:
+    """The rows of one variant of a campaign table (a clear error naming the variants it has)."""
+    from robots.errors import WaiterError
+
+    present = sorted(df["variant"].dropna().astype(str).unique()) if "variant" in df else []
+    if variant not in present:
+        raise WaiterError(f"{directory}: no variant {variant!r} in its runs.csv "
+                          f"({'its variants: ' + ', '.join(present) if present else 'it has no variants'})")
+    return df[df["variant"].astype(str) == variant].reset_index(drop=True)
+
+
+def compare(campaigns: dict[str, str | Path | tuple[str | Path, str | None]]) -> tuple[pd.DataFrame, str]:
     """Side by side, the ANOVAs of campaigns over the same factors (e.g. the paper's grid under two
     object-task formulations): one row per metric and source (main effects and two-factor
     interactions), per campaign F, p, significant and, for main effects, the direction and
-    Kruskal-Wallis' verdict; plus each campaign's outcome counts. Returns (table, Markdown)."""
+    Kruskal-Wallis' verdict; plus each campaign's outcome counts. A campaign is a directory, or a
+    (directory, variant) pair for the runs of one of its variants (e.g. one solver of a campaign
+    that sweeps several). Returns (table, Markdown)."""
     from robots.errors import WaiterError
 
     if len(campaigns) < 2:
         raise WaiterError("compare needs at least two campaigns (LABEL=DIR each)")
     wide, outcomes = None, []
-    for label, directory in campaigns.items():
+    for label, source in campaigns.items():
+        directory, variant = source if isinstance(source, tuple) else (source, None)
         df, info = load_runs(directory)
+        if variant is not None:
+            df = one_variant(df, variant, directory)
         factors = active_factors(df, info)
         counts = df["status"].value_counts().to_dict() if "status" in df else {}
-        outcomes.append(f"- **{label}** (`{directory}`): {len(df)} runs, "
+        where = f"{directory}:{variant}" if variant is not None else directory
+        outcomes.append(f"- **{label}** (`{where}`): {len(df)} runs, "
                         + ", ".join(f"{k} {v}" for k, v in sorted(counts.items(), key=lambda kv: -kv[1])))
         rows = []
         for metric in METRICS:
