@@ -211,13 +211,15 @@ def test_the_optimised_build_waits_for_the_process_that_started_it(tmp_path, mon
     monkeypatch.setenv("LEGGED_WAITER_CACHE", str(tmp_path / "cache"))
     src = codegen.generate_c(mixing_function(), tmp_path / "src")
     lib = codegen.library_path(c_compiler(), src, "waiter_tier_probe", (), codegen.CFLAGS)
-    starter = subprocess.Popen(["sleep", "3"])
+    starter = subprocess.Popen(["sleep", "5"])
     job = subprocess.Popen([sys.executable, library_install.__file__, c_compiler(), str(src), str(lib), str(starter.pid),
                             *codegen.CFLAGS, "--"])
     time.sleep(1.5)
     assert job.poll() is None and not lib.exists()  # still waiting
     starter.wait()
+    ended = time.time()
     assert job.wait(timeout=120) == 0 and codegen._verified(lib)
+    assert lib.stat().st_mtime > ended - 0.5  # written after the starter ended, not during its 5 s (a compile is < 1 s)
 
 
 def test_a_failing_compiler_falls_back_to_the_vm_with_its_error(tmp_path, monkeypatch):
