@@ -116,6 +116,10 @@ def _relax_band(zmax: np.ndarray, z_nom: float, iters: int, rho0: float, eta: fl
     return z
 
 
+_RAMP_POWERS = np.array([3.0, 4.0, 5.0, 6.0])
+"""The powers of the ramp's polynomials that numpy computes with ``pow`` (``x**2`` is a product)."""
+
+
 class TimeLaw:
     """s(t) from 0 to L: smooth (quintic) ramp-up to ``speed``, cruise, ramp-down (vectorised over t)."""
 
@@ -137,11 +141,15 @@ class TimeLaw:
         return pos, vel, acc
 
     def _ramp_at(self, tau: float) -> tuple[float, float, float]:
-        """:meth:`_ramp` at one time, in the same operations (the same values)."""
+        """:meth:`_ramp` at one time, in the same operations (the same values). The powers are
+        numpy's: a SIMD build of numpy (AVX-512) takes ``x**3`` of an array from its own vector
+        ``pow``, which differs from the C library's (a Python float's ``**``) in the last bit of
+        about one value in twenty; the rest is products and sums, the same in both."""
         x = min(max(tau / self.Tr, 0.0), 1.0)
-        vel = self.v * (10 * x**3 - 15 * x**4 + 6 * x**5)
-        pos = self.v * self.Tr * (2.5 * x**4 - 3 * x**5 + x**6)
-        acc = self.v / self.Tr * (30 * (x * x) - 60 * x**3 + 30 * x**4)  # numpy squares x**2 by x * x
+        x3, x4, x5, x6 = np.power(np.array([x]), _RAMP_POWERS).tolist()
+        vel = self.v * (10 * x3 - 15 * x4 + 6 * x5)
+        pos = self.v * self.Tr * (2.5 * x4 - 3 * x5 + x6)
+        acc = self.v / self.Tr * (30 * (x * x) - 60 * x3 + 30 * x4)  # numpy squares x**2 by x * x
         return pos, vel, acc
 
     def at(self, t: float) -> tuple[float, float, float]:
