@@ -26,18 +26,20 @@ def _waiter(*args, **kw):
 
 @pytest.fixture(scope="module")
 def resumed_quick(tmp_path_factory):
-    """The quick campaign killed (SIGKILL, whole process group) during its second run, then resumed."""
+    """The quick campaign killed (SIGKILL, whole process group) during its second run, then resumed.
+    With one job a run's config is stored as it starts, after the table of the runs before it is
+    rebuilt: the kill follows the second config at once, so it falls in the second run on a host of
+    any speed (a fixed wait had outlasted the whole campaign on a fast one)."""
     out = tmp_path_factory.mktemp("quick_local")
     proc = subprocess.Popen([sys.executable, "-m", "benchmarks", "campaign", QUICK, "--jobs", "1", "--quiet", "--out", str(out)],
                             start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    runs = out / "runs"
+    runs, configs = out / "runs", out / "configs"
     deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and not (runs.is_dir() and len(list(runs.glob("*.json"))) >= 1):
-        time.sleep(0.2)
+    while time.monotonic() < deadline and not (configs.is_dir() and len(list(configs.glob("*.json"))) >= 2):
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGKILL)
     first = sorted(runs.glob("*.json"))
     assert first, "the first run never finished"
-    time.sleep(2.0)  # well inside the second run (each takes several seconds)
-    os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     killed_rows = len(pd.read_csv(out / "runs.csv"))
     stamps = {p.name: p.stat().st_mtime_ns for p in first}
